@@ -1,9 +1,8 @@
-"""Every example scene and script runs, and its Dataset survives an archive round trip."""
+"""Every example scene runs, and its Dataset survives an archive round trip (the gallery's
+scripts are run by test_gallery.py)."""
 
 from __future__ import annotations
 
-import runpy
-import sys
 from pathlib import Path
 
 import pytest
@@ -18,7 +17,6 @@ from cf_check import cf_problems
 
 EXAMPLES = Path(__file__).parents[1] / "examples"
 SCENES = sorted((EXAMPLES / "scenes").glob("*.toml"))
-SCRIPTS = sorted(EXAMPLES.glob("*.py"))
 
 
 @pytest.mark.parametrize("scene", SCENES, ids=[p.stem for p in SCENES])
@@ -36,11 +34,3 @@ def test_example_scene_runs_draws_and_round_trips(scene, tmp_path):
 
     again = solderpaste.run(json.loads(ds.attrs["solderpaste_scene"]))
     xr.testing.assert_identical(strip_timings(again), strip_timings(ds))
-
-
-@pytest.mark.parametrize("script", SCRIPTS, ids=[p.stem for p in SCRIPTS])
-def test_example_script_runs(script, tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(sys, "argv", [str(script), "--plot", str(tmp_path)])
-    runpy.run_path(str(script), run_name="__main__")
-    assert capsys.readouterr().out
-    assert list(tmp_path.glob("*.png"))
