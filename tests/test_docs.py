@@ -22,3 +22,10 @@ def test_doc_page_examples_run(page):
 def test_package_docstring_examples_run():
     result = doctest.testmod(solderpaste, optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_gallery_docstring_examples_run():
+    from solderpaste import gallery
+
+    result = doctest.testmod(gallery, optionflags=doctest.ELLIPSIS)
+    assert result.attempted > 0 and result.failed == 0
