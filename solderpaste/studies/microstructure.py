@@ -31,7 +31,8 @@ from solderpaste.core.errors import SceneError
 from solderpaste.core.parameters import Parameter
 from solderpaste.core.study import ModelSlot, Output, Study
 from solderpaste.studies.packing import (_BOUNDARY, _MAX_SWEEPS, _RHO0, _SEEDS, _SHAPE, _TOL,
-                                         AXES, _attrs_of, _model_attrs, _settings, pack_point)
+                                         AXES, _attrs_of, _model_attrs, _settings,
+                                         check_packing_size, pack_point)
 from solderpaste.studies.scene import Scene
 from solderpaste.studies.sweep import map_points
 
@@ -357,6 +358,7 @@ class MicrostructureStudy(Study):
                 raise SceneError("microstructure: name [models] distribution or "
                                  "packing_archive.")
             powders = _powders(scene)
+            check_packing_size([p["n_particles"]])
             tasks = [(dist, relax, p["n_particles"], settings, options, pi == 0 and k == 0)
                      for pi, (_, dist) in enumerate(powders) for k in range(n_seeds)]
         start = time.perf_counter()
@@ -458,6 +460,7 @@ def _pack_powders(scene, powders, relax, settings, n_particles, n_seeds, *, exec
     """Packings of every powder (and of ``extra`` powders) over the seeds."""
     import numpy as np
 
+    check_packing_size([n_particles])
     every = list(powders) + list(extra)
     tasks = [(dist, relax, n_particles, settings) for _, dist in every for _ in range(n_seeds)]
     # the task carries its seed index: equal (powder, seed index) tasks are one packing

@@ -110,6 +110,23 @@ def _powder_label(choice) -> str:
     return choice.label()
 
 
+#: Peak memory of one packing per particle [byte] and of the process around it: the packing
+#: benchmark measures 664 MiB peak for 10^6 equal spheres (benchmarks/bench_packing.py).
+BYTES_PER_PARTICLE = 600
+BASELINE_BYTES = 200 * 2**20
+
+
+def check_packing_size(n_particles) -> None:
+    """Refuse, before any work, a packing that cannot fit in this machine's memory."""
+    from solderpaste.core.budget import check_memory
+
+    n = max(int(v) for v in n_particles)
+    check_memory(f"a packing of {n:.3g} particles", BASELINE_BYTES + BYTES_PER_PARTICLE * n,
+                 parameter="n_particles", value=n,
+                 advice="ask for fewer particles (10^6 need about 0.8 GiB), or tile a smaller "
+                        "periodic packing as the microstructure benchmark does")
+
+
 # -- one packing------------------------------------------------------------------------------------
 def pack_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, Any]],
                n_particles: int, settings: dict[str, Any], wanted: tuple[str, ...],
@@ -294,6 +311,7 @@ class PackingStudy(Study):
         settings = _settings(scene)
         dist, relax = _model(scene, "distribution"), _model(scene, "relaxation")
         n = scene.parameters["n_particles"]
+        check_packing_size([n])
         wanted = scene.outputs
         # One point: its own relaxation shows the progress bar (map_points' bar needs two).
         (res,) = map_points(pack_point, [(dist, relax, n, settings, wanted, progress)],
@@ -456,6 +474,7 @@ class PackingSweep(Study):
         choices = scene.models["distribution"]
         sweep_dims = _union_sweeps(choices, reg)
         n_values = list(scene.values("n_particles"))
+        check_packing_size(n_values)
         n_seeds = scene.parameters["seeds"]
         wanted = scene.outputs
         tasks, where = [], []
@@ -593,6 +612,7 @@ class PackingConvergence(Study):
         settings = _settings(scene)
         dist, relax = _model(scene, "distribution"), _model(scene, "relaxation")
         n_values = list(scene.values("n_particles"))
+        check_packing_size(n_values)
         tolerances = sorted(scene.values("tolerance"), reverse=True)
         n_seeds = scene.parameters["seeds"]
         need_contacts = any(scene.wants(v) for v in ("contact_number",
