@@ -61,7 +61,8 @@ def load(kind: str, name: str, /, **params: Any):
     return get_registry().load(kind, name, **params)
 
 
-def run(scene, *, executor=None, progress: bool = False):
+def run(scene, *, executor=None, progress: bool = False, archive=None, group=None,
+        stream=None):
     """Run a scene (a TOML path, TOML text or dict) and return its ``xarray.Dataset``.
 
     Parameters
@@ -72,10 +73,20 @@ def run(scene, *, executor=None, progress: bool = False):
         Where sweep points run; in-process when omitted.
     progress : bool
         Show a progress bar on sweeps (only when writing to a terminal).
+    archive : str or os.PathLike, optional
+        Also add the study to this netCDF archive; the Dataset's ``encoding["group"]`` names
+        the group it went into.
+    group : str, optional
+        The group's name in ``archive`` (default: the study's name, numbered if taken).
+    stream : bool, optional
+        With ``archive``: write a long sweep's results into the archive as they come, so its
+        memory stays bounded (default: for sweeps of 2000 points or more); the Dataset
+        returned is then read lazily from the archive. See ``docs/archives.rst``.
     """
     from solderpaste.studies.runner import run_scene
 
-    return run_scene(scene, executor=executor, progress=progress)
+    return run_scene(scene, executor=executor, progress=progress, archive=archive,
+                     group=group, stream=stream)
 
 
 def fit(model, phi, eta_r, *, free, phi_m=None):

@@ -70,6 +70,12 @@ def _run_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("-o", "--output", metavar="ARCHIVE", help="netCDF archive to add the study "
                    "to (created if missing); without it the Dataset is only printed")
     p.add_argument("--group", help="group name in the archive (default: the study's name)")
+    p.add_argument("--stream", action=argparse.BooleanOptionalAction, default=None,
+                   help="with -o: write sweep results into the archive as they come (through "
+                   "a spool file beside it), so memory stays bounded on a long sweep; "
+                   "--no-stream holds the Dataset in memory and saves it at the end "
+                   "(default: stream sweeps of at least 2000 points, for the studies that "
+                   "can: viscosity-curves, viscosity-work-precision)")
     p.add_argument("--workers", type=int, metavar="N", help="run sweep points on N processes")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run sweep points on a dask.distributed scheduler at ADDRESS")
@@ -116,10 +122,30 @@ def _run(args) -> int:
     from solderpaste.studies.sweep import open_executor
 
     scene = load_scene(args.scene)  # everything validated before any work starts
+    if args.stream and not args.output:
+        from solderpaste.core.errors import ParameterError
+
+        raise ParameterError("--stream writes into an archive: give one with -o ARCHIVE.")
+    if not args.output:
+        with open_executor(workers=args.workers, scheduler=args.scheduler) as executor:
+            ds = run_scene(scene, executor=executor, progress=not args.quiet)
+        _deliver(ds, scene, args.output, args.group, args.plot, args.quiet)
+        return _failed_points_status(ds)
+    # Into an archive: the runner saves it, or streams it there as the points come.
     with open_executor(workers=args.workers, scheduler=args.scheduler) as executor:
-        ds = run_scene(scene, executor=executor, progress=not args.quiet)
-    _deliver(ds, scene, args.output, args.group, args.plot, args.quiet)
-    return _failed_points_status(ds)
+        ds = run_scene(scene, executor=executor, progress=not args.quiet, archive=args.output,
+                       group=args.group, stream=args.stream)
+    with ds:
+        group = ds.encoding["group"]
+        if not args.quiet:
+            print(f"added study {scene.study!r} to {args.output} as group {group!r}")
+        if args.plot:
+            from solderpaste.plot import save_figures
+
+            for path in save_figures(ds, args.plot, scene.plots or None, stem=group):
+                if not args.quiet:
+                    print(f"wrote {path}")
+        return _failed_points_status(ds)
 
 
 #: Exit status of a run in which some sweep points failed (the rest were computed and kept).

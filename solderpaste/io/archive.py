@@ -20,7 +20,7 @@ from typing import Any
 
 from solderpaste.core.errors import ArchiveError
 
-__all__ = ["ARCHIVE_VERSION", "StudyInfo", "list_studies", "open_study", "save"]
+__all__ = ["ARCHIVE_VERSION", "StudyInfo", "add_group_from", "list_studies", "open_study", "save"]
 
 #: Schema version of the archive layout, stored in the root group.
 ARCHIVE_VERSION = 1
@@ -246,6 +246,161 @@ def _save_locked(ds, path: Path, group: str | None) -> str:
                                "archive is unchanged.") from exc
         raise
     return group
+
+
+def add_group_from(source: str | os.PathLike, path: str | os.PathLike, *,
+                   group: str | None = None, study: str = "study",
+                   lock_timeout: float = 600.0) -> str:
+    """Add the root group of the netCDF-4 file ``source`` to the archive at ``path``.
+
+    What a streamed study (:mod:`solderpaste.io.stream`) uses at its end: the same guarantees
+    as :func:`save` — under the writer lock, the archive is copied to a temporary file, the
+    group is added there and flushed to disk, and only then renamed over the archive — but the
+    group is copied from ``source`` variable by variable in slabs (each variable keeps its
+    compression, chunking and fill value), so no more than a slab is ever in memory.
+
+    Parameters
+    ----------
+    source : str or os.PathLike
+        A netCDF-4 file whose root group (dimensions, variables, attributes) is the study.
+    path : str or os.PathLike
+        The archive file (created if missing).
+    group : str, optional
+        The group's name; by default ``study``, numbered if already taken.
+    study : str
+        The study's name, for the default group name.
+    lock_timeout : float [s]
+        How long to wait for another process writing the same archive.
+
+    Returns
+    -------
+    str
+        The group name used.
+    """
+    path = Path(path)
+    if not path.parent.exists():
+        raise ArchiveError(f"cannot write {str(path)!r}: folder {str(path.parent)!r} does not exist.")
+    with _writer_lock(path, lock_timeout):
+        return _add_group_from_locked(Path(source), path, group, study)
+
+
+def _add_group_from_locked(source: Path, path: Path, group: str | None, study: str) -> str:
+    netCDF4 = _netcdf4()
+    exists = path.exists()
+    existing = [s.group for s in list_studies(path)] if exists else []
+    if group is None:
+        group = _new_group_name(existing, study)
+    elif not _GROUP.match(group):
+        raise ArchiveError(f"group name {group!r} is not allowed; use letters, digits, '_', '-' "
+                           "or '.', starting with a letter (at most 100 characters).")
+    if group in existing:
+        raise ArchiveError(f"{str(path)!r} already holds a group {group!r}; choose another "
+                           "name with --group, or leave it out to number it.")
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        if exists:
+            shutil.copy2(path, tmp)
+            dst = netCDF4.Dataset(tmp, "a")
+        else:
+            dst = netCDF4.Dataset(tmp, "w", format="NETCDF4")
+            dst.setncatts({
+                "Conventions": "CF-1.11",
+                "title": "solderpaste archive",
+                "source": _source(),
+                "history": f"{_now()} created by {_source()}",
+                _VERSION_ATTR: ARCHIVE_VERSION,
+            })
+        try:
+            with netCDF4.Dataset(source, "r") as src:
+                _copy_group(src, dst.createGroup(group))
+        finally:
+            dst.close()
+        with open(tmp, "rb+") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException as exc:
+        tmp.unlink(missing_ok=True)
+        if isinstance(exc, (OSError, ValueError, TypeError, RuntimeError)) and \
+                not isinstance(exc, ArchiveError):
+            raise ArchiveError(f"could not add group {group!r} to {str(path)!r}: {exc}; the "
+                               "archive is unchanged.") from exc
+        raise
+    return group
+
+
+def _slabs(shape: tuple[int, ...], itemsize: int, chunking) -> list[tuple[Any, ...]]:
+    """Keys of slabs of at most about :data:`COPY_SLAB_BYTES` covering ``shape``: whole trailing
+    axes, one axis cut (on chunk boundaries where chunked), single indices before it."""
+    import itertools
+
+    if not shape:
+        return [()]
+    if not all(shape):
+        return []
+    budget = max(1, COPY_SLAB_BYTES // max(1, itemsize))
+    k = len(shape) - 1
+    inner = 1
+    while k > 0 and inner * shape[k] <= budget:
+        inner *= shape[k]
+        k -= 1
+    step = max(1, budget // inner)
+    if isinstance(chunking, (list, tuple)) and step >= chunking[k]:
+        step -= step % chunking[k]
+    if step >= shape[k]:
+        step = shape[k]
+    keys = []
+    for outer in itertools.product(*(range(n) for n in shape[:k])):
+        for a in range(0, shape[k], step):
+            keys.append((*outer, slice(a, min(a + step, shape[k]))))
+    return keys
+
+
+#: Largest slab copied at once by :func:`add_group_from` [bytes].
+COPY_SLAB_BYTES = 4 << 20
+#: Chunk cache of each variable while it is copied [bytes].
+COPY_CACHE_BYTES = 4 << 20
+
+
+def _copy_group(src, dst) -> None:
+    """Copy dimensions, variables (raw values, same storage settings) and attributes."""
+    for ds in (src, dst):
+        ds.set_auto_maskandscale(False)
+        ds.set_auto_chartostring(False)
+    for name, dim in src.dimensions.items():
+        dst.createDimension(name, None if dim.isunlimited() else len(dim))
+    for name, var in src.variables.items():
+        attrs = {k: var.getncattr(k) for k in var.ncattrs()}
+        fill = attrs.pop("_FillValue", None)
+        filters = var.filters() or {}
+        chunking = var.chunking()
+        kwargs: dict[str, Any] = {}
+        if chunking == "contiguous":
+            kwargs["contiguous"] = True
+        elif chunking:
+            kwargs["chunksizes"] = list(chunking)
+        out = dst.createVariable(name, var.datatype, var.dimensions,
+                                 zlib=bool(filters.get("zlib")),
+                                 complevel=int(filters.get("complevel") or 4),
+                                 shuffle=bool(filters.get("shuffle")),
+                                 fletcher32=bool(filters.get("fletcher32")),
+                                 fill_value=fill, **kwargs)
+        out.setncatts(attrs)
+        out.set_auto_maskandscale(False)
+        out.set_auto_chartostring(False)
+        if chunking not in (None, "contiguous"):
+            # netCDF's default cache (64 MiB a variable) would hold most of a long sweep's
+            # variable; a slab needs a few chunks at a time.
+            for v in (var, out):
+                v.set_var_chunk_cache(size=COPY_CACHE_BYTES, nelems=61, preemption=1.0)
+        shape = var.shape
+        if not shape:
+            out[...] = var[...]
+            continue
+        if not all(shape):
+            continue
+        for key in _slabs(shape, getattr(var.dtype, "itemsize", 8), chunking):
+            out[key] = var[key]
+    dst.setncatts({k: src.getncattr(k) for k in src.ncattrs()})
 
 
 def _source() -> str:

@@ -10,13 +10,12 @@ from __future__ import annotations
 import contextlib
 import sys
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import Executor, Future, as_completed
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from typing import Any
 
 from solderpaste.core.errors import ParameterError, SolderpasteError
-from solderpaste.core.random import point_seeds
 
-__all__ = ["PointFailure", "SerialExecutor", "map_points", "open_executor"]
+__all__ = ["PointFailure", "SerialExecutor", "iter_points", "map_points", "open_executor"]
 
 
 class PointFailure:
@@ -51,53 +50,163 @@ class SerialExecutor(Executor):
         return future
 
 
+#: Chunks a stream (:func:`iter_points`) keeps submitted ahead of the next one it delivers.
+STREAM_WINDOW = 32
+
+
 def map_points(func: Callable[..., Any], points: Sequence[tuple[Any, ...]], *,
                executor: Executor | None, seed: int, progress: bool = False,
-               description: str = "sweep", failures: str = "raise") -> list[Any]:
+               description: str = "sweep", failures: str = "raise",
+               consumer: Callable[[int, list[Any]], None] | None = None) -> list[Any] | None:
     """Run ``func(*point, seed=child_seed)`` for every point; return results in point order.
 
     With ``failures="record"`` a point whose task raises a :class:`SolderpasteError` is
     returned as a :class:`PointFailure` and the others still run (a sweep of 10^4 points is
     not lost to one invalid combination); if every point fails, the first error is raised.
     Other exceptions (bugs, interrupts) always propagate.
+
+    With a ``consumer``, nothing is collected: ``consumer(first, results)`` is called with
+    consecutive runs of results in point order as they come (``results[k]`` is point
+    ``first + k``), at most a few chunks are in flight at once, and ``None`` is returned —
+    so a sweep of 10^5 points written to disk as it goes holds only a few chunks in memory.
+    See :func:`iter_points`.
     """
+    if consumer is not None:
+        for first, chunk in iter_points(func, points, executor=executor, seed=seed,
+                                        progress=progress, description=description,
+                                        failures=failures):
+            consumer(first, chunk)
+        return None
+    results: list[Any] = [None] * len(points)
+    for first, chunk in _deliver(func, points, executor=executor, seed=seed, progress=progress,
+                                 description=description, failures=failures, window=None):
+        results[first:first + len(chunk)] = chunk
+    return results
+
+
+def iter_points(func: Callable[..., Any], points: Sequence[tuple[Any, ...]], *,
+                executor: Executor | None, seed: int, progress: bool = False,
+                description: str = "sweep", failures: str = "raise",
+                window: int | None = STREAM_WINDOW) -> Iterator[tuple[int, list[Any]]]:
+    """Yield ``(first, results)``: consecutive runs of :func:`map_points`' results, in order.
+
+    The same tasks, seeds and chunks as :func:`map_points` (so the same values on any
+    executor), but delivered as they complete and never all held: at most ``window`` chunks
+    are submitted ahead of the first one not yet delivered (``None``: all at once). On the
+    in-process executor the one-point chunks are delivered in runs of up to
+    ``ceil(n / MAX_TASKS)`` points, as a pool would.
+    """
+    if window is not None and window < 1:
+        raise ParameterError(f"window = {window!r} must be an integer >= 1.")
+    block = max(1, -(-len(points) // MAX_TASKS))
+    pending: list[Any] = []
+    start = 0
+    for first, chunk in _deliver(func, points, executor=executor, seed=seed,
+                                 progress=progress, description=description,
+                                 failures=failures, window=window):
+        if not pending:
+            start = first
+        pending.extend(chunk)
+        if len(pending) >= block:
+            yield start, pending
+            pending = []
+    if pending:
+        yield start, pending
+
+
+def _deliver(func, points, *, executor, seed, progress, description, failures, window):
+    """Run the chunks; yield ``(first, results)`` per chunk in point order."""
     if failures not in ("raise", "record"):
         raise ParameterError(f"failures = {failures!r} must be 'raise' or 'record'.")
     executor = executor or SerialExecutor()
-    seeds = point_seeds(seed, len(points))
+    n = len(points)
     # Cheap points are shipped in chunks (at most MAX_TASKS tasks), so a process pool or a
     # cluster does not spend more on messages than on work; each point keeps its own seed.
-    bounds = _chunk_bounds(len(points), 1 if isinstance(executor, SerialExecutor) else None)
-    futures = {executor.submit(_run_chunk, func, points[a:b], seeds[a:b], a): (a, b)
-               for a, b in bounds}
-    results: list[Any] = [None] * len(points)
-    bar = _progress_bar(len(points), progress, description)
+    # Bounds and seeds are made per chunk, when it is submitted: a stream of 10^5 points does
+    # not hold 10^5 of either.
+    bounds = _Bounds(n, 1 if isinstance(executor, SerialExecutor) else None)
+    if window is None:
+        window = len(bounds)
+    futures: dict[Future, int] = {}  # future -> its chunk's position in bounds
+    by_index: dict[int, Future] = {}
+    done: dict[int, list[Any]] = {}  # completed chunks not yet delivered
+    submitted = delivered = 0
+    failed = 0
+    first_failure: PointFailure | None = None
+    bar = _progress_bar(n, progress, description)
     try:
-        for future in as_completed(futures):
-            a, b = futures[future]
-            for index, (ok, value) in enumerate(future.result(), start=a):
-                if not ok:
-                    if failures == "raise":
-                        raise value
-                    value = PointFailure(index, value)
-                results[index] = value
-            bar.update(b - a)
+        while delivered < len(bounds):
+            # Keep at most ``window`` chunks ahead of the next one to deliver: results that
+            # arrive early wait in memory, so the window bounds what a stream holds.
+            while submitted < len(bounds) and submitted < delivered + window:
+                a, b = bounds[submitted]
+                future = executor.submit(_run_chunk, func, points[a:b],
+                                         _child_seeds(seed, a, b), a)
+                futures[future] = submitted
+                by_index[submitted] = future
+                submitted += 1
+            while delivered not in done:
+                nxt = by_index.get(delivered)
+                ready = [nxt] if nxt is not None and nxt.done() else []
+                if not ready:  # wait for whichever finishes first (out of order is fine)
+                    ready = list(wait(list(futures), return_when=FIRST_COMPLETED).done)
+                for finished in ready:
+                    k = futures.pop(finished)
+                    del by_index[k]
+                    a, b = bounds[k]
+                    chunk = []
+                    for index, (ok, value) in enumerate(finished.result(), start=a):
+                        if not ok:
+                            if failures == "raise":
+                                raise value
+                            value = PointFailure(index, value)
+                            failed += 1
+                            first_failure = first_failure or value
+                        chunk.append(value)
+                    done[k] = chunk
+                    bar.update(b - a)
+            chunk = done.pop(delivered)
+            delivered += 1
+            yield bounds[delivered - 1][0], chunk
     finally:
         bar.close()
         for future in futures:
             future.cancel()
-    if results and all(isinstance(r, PointFailure) for r in results):
-        raise results[0].exception
-    return results
+    if n and failed == n:
+        raise first_failure.exception
 
 
 #: At most this many tasks are submitted for one sweep (points are grouped beyond that).
 MAX_TASKS = 256
 
 
-def _chunk_bounds(n: int, size: int | None) -> list[tuple[int, int]]:
-    size = size or max(1, -(-n // MAX_TASKS))
-    return [(a, min(a + size, n)) for a in range(0, n, size)]
+class _Bounds:
+    """The ``(first, stop)`` of each chunk of ``size`` points (default: as many as make at
+    most :data:`MAX_TASKS` chunks), computed on demand."""
+
+    def __init__(self, n: int, size: int | None) -> None:
+        self.n = n
+        self.size = size or max(1, -(-n // MAX_TASKS))
+
+    def __len__(self) -> int:
+        return -(-self.n // self.size)
+
+    def __getitem__(self, k: int) -> tuple[int, int]:
+        if not 0 <= k < len(self):
+            raise IndexError(k)
+        a = k * self.size
+        return a, min(a + self.size, self.n)
+
+
+def _child_seeds(seed: int, a: int, b: int) -> list[Any]:
+    """Children ``a`` to ``b - 1`` of ``SeedSequence(seed)``: the same as
+    ``point_seeds(seed, n)[a:b]`` (``SeedSequence.spawn`` gives child ``i`` the spawn key
+    ``(i,)``), without making the others."""
+    import numpy as np
+
+    root = np.random.SeedSequence(seed)
+    return [np.random.SeedSequence(root.entropy, spawn_key=(*root.spawn_key, i),
+                                   pool_size=root.pool_size) for i in range(a, b)]
 
 
 def _run_chunk(func: Callable[..., Any], points, seeds, first: int) -> list[tuple[bool, Any]]:

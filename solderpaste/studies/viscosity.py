@@ -3,8 +3,11 @@ powders (Table 6.1), and the work-precision of the integrated differential form 
 
 from __future__ import annotations
 
+import bisect
 import json
+import math
 import time
+from collections.abc import Sequence
 from typing import Any
 
 from solderpaste.core.errors import SceneError
@@ -112,12 +115,16 @@ class ViscosityCurves(_ViscosityStudy):
     outputs = (_ETA, _LOG_ETA, _MAX, _WALL)
     default_outputs = ("relative_viscosity", "max_solid_fraction")
     plots = {"curves": "solderpaste.plot.viscosity:plot_viscosity_curves"}
+    #: Writes its variables as the sweep goes when run into an archive (see run_scene).
+    streams = True
 
-    def run(self, scene: Scene, *, executor, progress: bool = False):
+    def run(self, scene: Scene, *, executor, progress: bool = False, sink=None):
+        """The Dataset (or, with a streaming ``sink``, the spooled study: see
+        :mod:`solderpaste.io.stream`)."""
         import numpy as np
-        import xarray as xr
 
         from solderpaste.core.registry import get_registry
+        from solderpaste.io.stream import open_grid
 
         reg = get_registry()
         phi = np.asarray(scene.values("phi"), dtype=float)
@@ -131,67 +138,63 @@ class ViscosityCurves(_ViscosityStudy):
                        if scene.wants(v))
         choices = scene.models["viscosity"]
 
-        tasks, owners = [], []
-        for ci, choice in enumerate(choices):
-            own = choice.options.get("phi_m")
-            if own is not None and pm_dim:
+        for choice in choices:
+            if choice.options.get("phi_m") is not None and pm_dim:
                 raise SceneError(f"viscosity-curves: model {choice.label()!r} has its own phi_m "
                                  f"but {pm_name} is swept; drop one of them.")
-            values = (own,) if own is not None else pm_values
-            for point in choice.points():
-                tasks.append((choice.kind, choice.name, point, phi, values,
-                              from_density and own is None, wanted,
-                              scene.parameters["outside_domain"]))
-                owners.append(ci)
-        results = map_points(_evaluate_model, tasks, executor=executor, seed=scene.seed,
-                             progress=progress, description="viscosity curves",
-                             failures="record")
-
         sweep_dims = _union_sweeps(choices, reg)
         shape = [len(v) for v, _ in sweep_dims.values()]
         n_pm = len(pm_values)
-        variables: dict[str, Any] = {}
+        # The tasks (and where each goes in the grid) are made when submitted, a chunk at a
+        # time: a sweep of 10^5 points streamed to an archive never holds them all.
+        tasks = _CurveTasks(choices, tuple(sweep_dims), phi, pm_values, from_density, wanted,
+                            scene.parameters["outside_domain"])
+        keys = tasks.keys
+
+        # The variables are filled as the points come, in memory or into the archive's spool
+        # (solderpaste.io.stream): the same writes either way.
+        grid = open_grid(sink, len(tasks))
+        dims_sweep = tuple(sweep_dims)
         extra = ("max_solid_fraction",) if scene.wants("max_solid_fraction") else ()
-        for var in (*wanted, *extra, "wall_time"):
-            tail = {"wall_time": (), "max_solid_fraction": (n_pm,)}.get(var, (n_pm, phi.size))
-            variables[var] = np.full((len(choices), *shape, *tail), np.nan)
-        errors_at = np.full((len(choices), *shape), "", dtype=object)
-        # value -> position along each swept dimension (a list's .index would make a long
-        # sweep quadratic)
-        where = {d: {v: i for i, v in enumerate(values)} for d, (values, _) in sweep_dims.items()}
-        cursor = 0
-        for ci, choice in enumerate(choices):
-            points = choice.points()
-            for point in points:
-                res = results[cursor]
-                cursor += 1
-                index = tuple(where[d][point[d]] if d in choice.sweeps else slice(None)
-                              for d in sweep_dims)
+        variables = (*wanted, *extra, "wall_time")
+        for var in variables:
+            out = self.output(var)
+            tail = {"wall_time": (), "max_solid_fraction": ("pm",)}.get(var, ("pm", "phi"))
+            sizes = {"pm": n_pm, "phi": phi.size}
+            if not pm_dim:  # one phi_m: no dimension for it
+                tail = tuple(d for d in tail if d != "pm")
+            dims = tuple(pm_name if d == "pm" else d for d in ("model", *dims_sweep, *tail))
+            grid.add(var, dims, (len(choices), *shape, *(sizes[d] for d in tail)),
+                     {"units": out.units, "long_name": out.long_name,
+                      "description": out.description})
+        errors_at: list[tuple[tuple[Any, ...], str]] = []  # (key, why): failures only
+
+        def consume(first: int, chunk: list[Any]) -> None:
+            for key, res in zip(keys(first, first + len(chunk)), chunk):
                 if isinstance(res, PointFailure):
-                    errors_at[(ci, *index)] = res.describe()
+                    errors_at.append((key, res.describe()))
                     continue  # its values stay NaN; point_error says why
                 for var in variables:
                     value = np.asarray(res[var], dtype=float)
-                    if var != "wall_time" and value.shape[0] != n_pm:  # own phi_m: one row
-                        value = np.broadcast_to(value, (n_pm, *value.shape[1:]))
-                    variables[var][(ci, *index)] = value
-        dims_sweep = tuple(sweep_dims)
+                    if var != "wall_time":
+                        if value.shape[0] != n_pm:  # own phi_m: one row
+                            value = np.broadcast_to(value, (n_pm, *value.shape[1:]))
+                        if not pm_dim:
+                            value = value[0]
+                    grid.write(var, key, value)
+
+        map_points(_evaluate_model, tasks, executor=executor, seed=scene.seed,
+                   progress=progress, description="viscosity curves", failures="record",
+                   consumer=consume)
         data_vars = {}
-        for var, arr in variables.items():
-            out = self.output(var)
-            tail = {"wall_time": (), "max_solid_fraction": ("pm",)}.get(var, ("pm", "phi"))
-            dims = ("model", *dims_sweep, *tail)
-            if not pm_dim:
-                axis = dims.index("pm") if "pm" in dims else None
-                if axis is not None:
-                    arr = arr.take(0, axis=axis)
-                    dims = tuple(d for d in dims if d != "pm")
-            dims = tuple(pm_name if d == "pm" else d for d in dims)
-            data_vars[var] = (dims, arr, {"units": out.units, "long_name": out.long_name,
-                                          "description": out.description})
-        failed = int(np.count_nonzero(errors_at != ""))
-        if failed:
-            data_vars["point_error"] = (("model", *dims_sweep), errors_at.astype(str),
+        failed = 0
+        if errors_at:
+            # Only the failures are kept while the sweep runs; the full table is built here.
+            table = np.full((len(choices), *shape), "", dtype=object)
+            for key, message in errors_at:
+                table[key] = message
+            failed = int(np.count_nonzero(table != ""))
+            data_vars["point_error"] = (("model", *dims_sweep), table.astype(str),
                                         {"long_name": "error at this sweep point (empty: none)"})
         coords = self._model_coords(choices, reg)
         coords["phi"] = ("phi", phi, {"units": "1", "long_name": "solid volume fraction"})
@@ -207,12 +210,64 @@ class ViscosityCurves(_ViscosityStudy):
         if pm_dim:
             coords[pm_name] = (pm_name, np.asarray(pm_values, float),
                                {"units": "1", "long_name": spec.description.split(";")[0]})
-        ds = xr.Dataset(data_vars, coords=coords)
-        ds.attrs["outside_domain"] = scene.parameters["outside_domain"]
-        ds.attrs["failed_points"] = failed
+        attrs = {"outside_domain": scene.parameters["outside_domain"], "failed_points": failed}
         if not pm_dim:
-            ds.attrs[pm_name] = float(pm_values[0])
-        return ds
+            attrs[pm_name] = float(pm_values[0])
+        return grid.finish(coords=coords, attrs=attrs, data_vars=data_vars)
+
+
+class _CurveTasks(Sequence):
+    """The tasks of a viscosity-curves sweep, made on demand: every model's points in turn
+    (grid order of :meth:`ModelChoice.points`, last swept parameter fastest)."""
+
+    def __init__(self, choices, sweep_dims: tuple[str, ...], phi, pm_values,
+                 from_density: bool, wanted: tuple[str, ...], errors: str) -> None:
+        self.choices, self.sweep_dims = choices, sweep_dims
+        self.phi, self.pm_values = phi, pm_values
+        self.from_density, self.wanted, self.errors = from_density, wanted, errors
+        self.sizes = [[len(s.values) for s in c.sweeps.values()] for c in choices]
+        counts = [math.prod(sizes) for sizes in self.sizes]
+        self.starts = [sum(counts[:i]) for i in range(len(counts) + 1)]
+
+    def __len__(self) -> int:
+        return self.starts[-1]
+
+    def _locate(self, k: int) -> tuple[int, list[int]]:
+        """Model ``ci`` and the position along each of its swept parameters of task ``k``."""
+        ci = bisect.bisect_right(self.starts, k) - 1
+        rest, digits = k - self.starts[ci], []
+        for size in reversed(self.sizes[ci]):
+            rest, d = divmod(rest, size)
+            digits.append(d)
+        return ci, digits[::-1]
+
+    def _task(self, k: int):
+        ci, digits = self._locate(k)
+        choice = self.choices[ci]
+        point = {key: v for key, v in choice.params.items() if key not in choice.sweeps}
+        for (key, sweep), d in zip(choice.sweeps.items(), digits):
+            point[key] = sweep.values[d]
+        own = choice.options.get("phi_m")
+        return (choice.kind, choice.name, point, self.phi,
+                (own,) if own is not None else self.pm_values,
+                self.from_density and own is None, self.wanted, self.errors)
+
+    def __getitem__(self, item):
+        if isinstance(item, slice):
+            return [self._task(k) for k in range(*item.indices(len(self)))]
+        if not -len(self) <= item < len(self):
+            raise IndexError(item)
+        return self._task(item % len(self))
+
+    def keys(self, a: int, b: int) -> list[tuple[Any, ...]]:
+        """Where tasks ``a`` to ``b - 1`` go: (model, position along each swept dimension, or
+        every position of a dimension the model does not sweep)."""
+        out = []
+        for k in range(a, b):
+            ci, digits = self._locate(k)
+            at = dict(zip(self.choices[ci].sweeps, digits))
+            out.append((ci, *(at.get(d, slice(None)) for d in self.sweep_dims)))
+        return out
 
 
 def _union_sweeps(choices, reg) -> dict[str, tuple[list[Any], Parameter]]:
@@ -394,10 +449,15 @@ class ViscosityWorkPrecision(Study):
                       "against the closed form, over all solid fractions"), _WALL)
     default_outputs = ("max_relative_error",)
     plots = {"work-precision": "solderpaste.plot.viscosity:plot_work_precision"}
+    #: Writes its variables as the sweep goes when run into an archive (see run_scene).
+    streams = True
 
-    def run(self, scene: Scene, *, executor, progress: bool = False):
+    def run(self, scene: Scene, *, executor, progress: bool = False, sink=None):
+        """The Dataset (or, with a streaming ``sink``, the spooled study: see
+        :mod:`solderpaste.io.stream`)."""
         import numpy as np
-        import xarray as xr
+
+        from solderpaste.io.stream import open_grid
 
         choice = scene.models["viscosity"][0]
         if choice.name != "sudduth" or choice.sweeps:
@@ -412,21 +472,29 @@ class ViscosityWorkPrecision(Study):
         ratio = 1.0 - np.geomspace(1.0, closeness, scene.parameters["num_phi"])
         phi = phi_m * ratio[ratio > 0]
         tasks = [(params, n, r, phi, phi_m, scene.parameters["repeats"]) for n in ns for r in rtols]
-        results = map_points(_work_precision_point, tasks, executor=executor, seed=scene.seed,
-                             progress=progress, description="work-precision")
         shape = (len(ns), len(rtols))
-        err = np.array([r["max_relative_error"] for r in results]).reshape(shape)
-        wall = np.array([r["wall_time"] for r in results]).reshape(shape)
-        refs = [results[i * len(rtols)]["reference"] for i in range(len(ns))]
+        grid = open_grid(sink, len(tasks))
         o_err, o_wall = self.output("max_relative_error"), self.output("wall_time")
-        ds = xr.Dataset(
-            {"max_relative_error": (("n", "rtol"), err, {"units": "1", "long_name": o_err.long_name,
-                                                         "description": o_err.description}),
-             "wall_time": (("n", "rtol"), wall, {"units": "s", "long_name": o_wall.long_name,
-                                                 "description": "best of repeats"})},
-            coords={"n": ("n", np.asarray(ns, float), {"units": "1", "long_name": "exponent n of (6.10)"}),
-                    "rtol": ("rtol", np.asarray(rtols, float),
-                             {"units": "1", "long_name": "relative tolerance of the integrator"}),
-                    "reference_model": ("n", refs, {"long_name": "closed form compared against"})})
-        ds.attrs.update({"phi_m": phi_m, "closeness": closeness, "num_phi": int(phi.size)})
-        return ds
+        grid.add("max_relative_error", ("n", "rtol"), shape,
+                 {"units": "1", "long_name": o_err.long_name, "description": o_err.description})
+        grid.add("wall_time", ("n", "rtol"), shape,
+                 {"units": "s", "long_name": o_wall.long_name, "description": "best of repeats"})
+        refs: list[str] = [""] * len(ns)
+
+        def consume(first: int, chunk: list[Any]) -> None:
+            for k, res in enumerate(chunk, start=first):
+                i, j = divmod(k, len(rtols))
+                grid.write("max_relative_error", (i, j), res["max_relative_error"])
+                grid.write("wall_time", (i, j), res["wall_time"])
+                if j == 0:
+                    refs[i] = res["reference"]
+
+        map_points(_work_precision_point, tasks, executor=executor, seed=scene.seed,
+                   progress=progress, description="work-precision", consumer=consume)
+        coords = {"n": ("n", np.asarray(ns, float), {"units": "1",
+                                                     "long_name": "exponent n of (6.10)"}),
+                  "rtol": ("rtol", np.asarray(rtols, float),
+                           {"units": "1", "long_name": "relative tolerance of the integrator"}),
+                  "reference_model": ("n", refs, {"long_name": "closed form compared against"})}
+        return grid.finish(coords=coords, attrs={"phi_m": phi_m, "closeness": closeness,
+                                                 "num_phi": int(phi.size)})
