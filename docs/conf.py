@@ -37,17 +37,14 @@ suppress_warnings = ["autosummary.import_cycle", "ref.citation"]
 # The gallery: one page per thesis figure or table (examples/gallery/<chapter>/), each run at
 # build time. CI sets SOLDERPASTE_QUICK=1 so the examples use their quick settings (see
 # solderpaste.gallery); a failing example fails the build.
-from sphinx_gallery.sorting import ExplicitOrder, FileNameSortKey  # noqa: E402
-
-GALLERY = HERE.parent / "examples" / "gallery"
 sphinx_gallery_conf = {
-    "examples_dirs": str(GALLERY),
+    "examples_dirs": "../examples/gallery",
     "gallery_dirs": "auto_gallery",
     "filename_pattern": r"/(fig|table|study)_",
     "ignore_pattern": r"/_",
-    "subsection_order": ExplicitOrder([str(GALLERY / d) for d in (
-        "chapter_3", "chapter_4", "chapter_5", "chapter_6", "studies")]),
-    "within_subsection_order": FileNameSortKey,
+    "subsection_order": [f"../examples/gallery/{d}" for d in (
+        "chapter_3", "chapter_4", "chapter_5", "chapter_6", "studies")],
+    "within_subsection_order": "FileNameSortKey",
     "abort_on_example_error": True,
     "download_all_examples": False,
     "remove_config_comments": True,
