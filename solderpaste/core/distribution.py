@@ -52,6 +52,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 from solderpaste.core.errors import ParameterError
 from solderpaste.core.model import Model
+from solderpaste.core.parameters import broadcast_together, real_array
 
 if TYPE_CHECKING:  # pragma: no cover
     import numpy as np
@@ -78,7 +79,7 @@ def _is_xarray(x: Any) -> bool:
 
 
 def _choice(value: str, allowed: tuple[str, ...], name: str, owner: str) -> str:
-    if value not in allowed:
+    if not isinstance(value, str) or value not in allowed:
         raise ParameterError(f"{owner}: {name} = {value!r} is not allowed; it must be one of "
                              + ", ".join(repr(a) for a in allowed) + ".")
     return value
@@ -192,7 +193,9 @@ class SizeDistribution(Model):
 
         def f(s: float) -> float:
             d = float(self._pdf(np.asarray([s]))[0])
-            return 0.0 if d == 0.0 else s ** k * d
+            with np.errstate(over="ignore"):
+                # numpy's power overflows to inf where Python's raises OverflowError
+                return 0.0 if d == 0.0 else float(np.float64(s) ** k) * d
 
         return f
 
@@ -226,15 +229,15 @@ class SizeDistribution(Model):
         r : float, array_like or xarray.DataArray [m]
             Radius.
         """
-        return self._apply(self._pdf_all, r, "probability_density", "1/m", "radius")
+        return self._apply(self._pdf_all, r, "probability_density", "1/m", "pdf", "r")
 
     def cdf(self, r):
         """Cumulative distribution ``P(R <= r)`` [1] at radius ``r`` [m]."""
-        return self._apply(self._cdf_all, r, "cumulative_probability", "1", "radius")
+        return self._apply(self._cdf_all, r, "cumulative_probability", "1", "cdf", "r")
 
     def sf(self, r):
         """Survival function ``P(R > r)`` [1] at radius ``r`` [m], accurate in the upper tail."""
-        return self._apply(self._sf_all, r, "survival_probability", "1", "radius")
+        return self._apply(self._sf_all, r, "survival_probability", "1", "sf", "r")
 
     def ppf(self, q):
         """Quantile (inverse cdf) [m]: the smallest radius ``r`` with ``P(R <= r) >= q``.
@@ -249,11 +252,11 @@ class SizeDistribution(Model):
         ParameterError
             If any ``q`` is outside ``[0, 1]`` or NaN.
         """
-        return self._apply(self._ppf_all, q, "radius", "m", "probability")
+        return self._apply(self._ppf_all, q, "radius", "m", "ppf", "q")
 
     def isf(self, p):
         """Inverse survival function ``ppf(1 - p)`` [m], accurate for tiny ``p`` [1]."""
-        return self._apply(self._isf_all, p, "radius", "m", "probability")
+        return self._apply(self._isf_all, p, "radius", "m", "isf", "p")
 
     def atoms(self):
         """Point masses of the distribution: ``(radii [m], probabilities [1])`` arrays."""
@@ -290,7 +293,7 @@ class SizeDistribution(Model):
             raise ParameterError(f"partial_moment of {self._owner()}: order k = {k!r} is not "
                                  "allowed; it must be a finite real number.")
         return self._apply(lambda x: self._partial_moment_all(float(k), x), r,
-                           "partial_moment", f"m{float(k):g}", "radius")
+                           "partial_moment", f"m{float(k):g}", "partial_moment", "r")
 
     @property
     def mean(self) -> float:
@@ -368,7 +371,14 @@ class SizeDistribution(Model):
         n = int(n)
         if n == 0:
             return np.empty(0)
-        out = np.ascontiguousarray(self._sample(n, rng), dtype=np.float64).reshape(n)
+        too_many = (f"sample of {self._owner()}: n = {n!r} is not allowed; {n:.3g} radii need "
+                    f"{8.0 * n / 2**30:.3g} GiB of memory, more than this machine gives")
+        if n > np.iinfo(np.intp).max // 8:  # beyond what any array can address
+            raise ParameterError(too_many + "; draw fewer.")
+        try:
+            out = np.ascontiguousarray(self._sample(n, rng), dtype=np.float64).reshape(n)
+        except MemoryError:
+            raise ParameterError(too_many + "; draw fewer.") from None
         if not np.all(out > 0.0) or not np.all(np.isfinite(out)):
             bad = out[~((out > 0.0) & np.isfinite(out))][0]
             raise ParameterError(f"sample of {self._owner()}: drew the radius {bad!r}; radii "
@@ -414,8 +424,8 @@ class SizeDistribution(Model):
         owner = f"fraction_within of {self._owner()}"
         _choice(size, SIZE_MEASURES, "size", owner)
         _choice(weighting, WEIGHTINGS, "weighting", owner)
-        lo = np.asarray(low, dtype=float)
-        hi = np.asarray(high, dtype=float)
+        lo, hi = broadcast_together({"low": real_array(low, "low", owner, "m"),
+                                     "high": real_array(high, "high", owner, "m")}, owner)
         if np.any(~(lo <= hi)) or np.any(lo < 0):
             raise ParameterError(f"{owner}: the window [low, high] = [{low!r}, {high!r}] is not "
                                  "allowed; it needs 0 <= low <= high.")
@@ -474,7 +484,8 @@ class SizeDistribution(Model):
             object.__setattr__(self, "_cache", cache)
         return cache
 
-    def _apply(self, func, x, name: str, units: str, what: str):
+    def _apply(self, func, x, name: str, units: str, what: str, arg: str):
+        # ``what``: the public method; ``arg``: its argument, as error messages name them.
         if _is_xarray(x):
             import xarray as xr
 
@@ -484,7 +495,8 @@ class SizeDistribution(Model):
             return out
         import numpy as np
 
-        arr = np.asarray(x, dtype=float)
+        arr = real_array(x, arg, f"{what} of {self._owner()}",
+                         "1" if what in ("ppf", "isf") else "m")
         out = np.asarray(func(arr), dtype=float)
         return float(out) if arr.ndim == 0 else out
 
@@ -495,7 +507,8 @@ class SizeDistribution(Model):
         low, high = self.support
         out = np.zeros(r.shape)
         out[np.isnan(r)] = np.nan
-        inside = (r >= low) & (r <= high)
+        # r = inf is never inside: the density there is 0 even for an unbounded support.
+        inside = (r >= low) & (r <= high) & (r < math.inf)
         if inside.any():
             out[inside] = self._pdf(r[inside])
         return out
@@ -524,22 +537,22 @@ class SizeDistribution(Model):
             out[inside] = np.clip(self._sf(r[inside]), 0.0, 1.0)
         return out + 0.0
 
-    def _check_probability(self, q, what: str):
+    def _check_probability(self, q, what: str, arg: str):
         import numpy as np
 
         q = np.asarray(q, dtype=float)
         bad = ~((q >= 0.0) & (q <= 1.0))
         if bad.any():
             value = float(q[bad].flat[0]) if q.ndim else float(q)
-            raise ParameterError(f"{what} of {self._owner()}: probability {value!r} is not "
-                                 f"allowed ({int(bad.sum())} of {q.size} values); it must be "
-                                 "in [0, 1].")
+            raise ParameterError(f"{what} of {self._owner()}: probability {arg} = {value!r} "
+                                 f"is not allowed ({int(bad.sum())} of {q.size} values); it "
+                                 "must be in [0, 1].")
         return q
 
     def _ppf_all(self, q):
         import numpy as np
 
-        q = self._check_probability(q, "ppf")
+        q = self._check_probability(q, "ppf", "q")
         low, high = self.support
         out = np.where(q <= 0.0, low, high).astype(float)
         inside = (q > 0.0) & (q < 1.0)
@@ -550,7 +563,7 @@ class SizeDistribution(Model):
     def _isf_all(self, p):
         import numpy as np
 
-        p = self._check_probability(p, "isf")
+        p = self._check_probability(p, "isf", "p")
         low, high = self.support
         out = np.where(p >= 1.0, low, high).astype(float)
         inside = (p > 0.0) & (p < 1.0)
@@ -570,7 +583,8 @@ class SizeDistribution(Model):
             out[above] = self.moment(k)
         inside = (r >= low) & (r < high)
         if inside.any():
-            out[inside] = self._partial_moment(k, r[inside])
+            # s^k f(s) >= 0: clip the rounding of a recurrence or quadrature near r = low.
+            out[inside] = np.maximum(self._partial_moment(k, r[inside]), 0.0)
         return out
 
     def _invert(self, q, *, upper: bool):
@@ -671,7 +685,12 @@ class WeightedView(SizeDistribution):
     def _pdf(self, r):
         if self.equivalent is not None:
             return self.equivalent._pdf(r)
-        return r ** self.power * self.base._pdf(r) / self._norm
+        import numpy as np
+
+        density = self.base._pdf(r)
+        with np.errstate(over="ignore", invalid="ignore"):
+            # 0 where the base density has underflowed, even if r^p overflows (not inf * 0).
+            return np.where(density == 0.0, 0.0, r ** self.power * density) / self._norm
 
     def _cdf(self, r):
         if self.equivalent is not None:

@@ -31,6 +31,7 @@ from typing import Any, ClassVar
 
 from solderpaste.core.errors import ParameterError
 from solderpaste.core.model import Model
+from solderpaste.core.parameters import real_array
 
 __all__ = ["FlowCurve"]
 
@@ -130,7 +131,7 @@ class FlowCurve(Model):
     }
 
     def _apply(self, kernel, rate, errors, what, *, odd):
-        if errors not in _ERRORS:
+        if not isinstance(errors, str) or errors not in _ERRORS:
             raise ParameterError(
                 f"{what}: errors = {errors!r} is not allowed; it must be one of 'raise', 'nan'."
             )
@@ -148,11 +149,7 @@ class FlowCurve(Model):
     def _evaluate(self, kernel, rate, errors, what, odd):
         import numpy as np
 
-        try:
-            rate = np.asarray(rate, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise ParameterError(f"{what} of {self._owner()}: shear_rate must be real numbers "
-                                 f"({exc}).") from None
+        rate = real_array(rate, "shear_rate", f"{what} of {self._owner()}", "1/s")
         scalar = rate.ndim == 0
         finite = np.isfinite(rate)
         if not finite.all() and errors == "raise":

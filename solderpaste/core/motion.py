@@ -41,6 +41,7 @@ from typing import Any, ClassVar
 
 from solderpaste.core.errors import ParameterError, PluginError
 from solderpaste.core.model import Model
+from solderpaste.core.parameters import broadcast_together, real_array
 
 __all__ = ["MonotonePieces", "MotionLaw"]
 
@@ -248,10 +249,11 @@ class MotionLaw(Model):
         import numpy as np
 
         t0, t1 = self._interval(t0, t1, "crossing_counts")
-        xs = np.asarray(positions, dtype=float)
+        owner = f"crossing_counts of {self._owner()}"
+        xs = real_array(positions, "positions", owner, "m")
         if not np.all(np.isfinite(xs)):
-            raise ParameterError(f"crossing_counts of {self._owner()}: every position must be a "
-                                 "finite number [m].")
+            raise ParameterError(f"{owner}: positions = {float(xs[~np.isfinite(xs)].flat[0])!r} "
+                                 "is not allowed; every position must be a finite number [m].")
         shape = xs.shape
         flat = xs.ravel()
         order = np.argsort(flat, kind="stable")
@@ -297,13 +299,20 @@ class MotionLaw(Model):
         """
         import numpy as np
 
-        level, lo, hi = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (level, lo, hi)))
+        owner = f"time_at of {self._owner()}"
+        level, lo, hi = broadcast_together(
+            {"level": real_array(level, "level", owner, "m"),
+             "lo": real_array(lo, "lo", owner, "s"), "hi": real_array(hi, "hi", owner, "s")},
+            owner)
         scalar, shape = level.ndim == 0, level.shape
         level, lo, hi = (np.atleast_1d(a).ravel() for a in (level, lo, hi))
-        if not (np.all(np.isfinite(level)) and np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
-            raise ParameterError(f"time_at of {self._owner()}: levels and brackets must be finite.")
+        for name, arr in (("level", level), ("lo", lo), ("hi", hi)):
+            if not np.all(np.isfinite(arr)):
+                raise ParameterError(f"{owner}: {name} = {float(arr[~np.isfinite(arr)][0])!r} "
+                                     "is not allowed; levels [m] and brackets lo, hi [s] must "
+                                     "be finite.")
         if np.any(lo > hi):
-            raise ParameterError(f"time_at of {self._owner()}: every bracket needs lo <= hi.")
+            raise ParameterError(f"{owner}: every bracket needs lo <= hi.")
         hlo = np.asarray(self._displacement(lo), dtype=float) - level
         hhi = np.asarray(self._displacement(hi), dtype=float) - level
         if np.any(np.sign(hlo) * np.sign(hhi) > 0):
@@ -326,10 +335,11 @@ class MotionLaw(Model):
     def _evaluate(self, kernel, t, what: str):
         import numpy as np
 
-        arr = np.asarray(t, dtype=float)
+        arr = real_array(t, "t", f"{what} of {self._owner()}", "s")
         if not np.all(np.isfinite(arr)):
-            raise ParameterError(f"{what} of {self._owner()}: every time must be a finite number "
-                                 "of seconds.")
+            bad = float(arr[~np.isfinite(arr)].flat[0]) if arr.ndim else float(arr)
+            raise ParameterError(f"{what} of {self._owner()}: t = {bad!r} is not allowed; every "
+                                 "time must be a finite number of seconds.")
         out = np.asarray(kernel(arr), dtype=float)
         out = np.broadcast_to(out, arr.shape) if out.shape != arr.shape else out
         return float(out) if arr.ndim == 0 else out
@@ -337,24 +347,24 @@ class MotionLaw(Model):
     def _interval(self, t0: Any, t1: Any, what: str) -> tuple[float, float]:
         import math
 
-        try:
-            a, b = float(t0), float(t1)
-        except (TypeError, ValueError):
-            raise ParameterError(f"{what} of {self._owner()}: t0 = {t0!r} and t1 = {t1!r} must be "
-                                 "numbers of seconds.") from None
+        a, b = (self._scalar(v, name, what, "s") for v, name in ((t0, "t0"), (t1, "t1")))
         if not (math.isfinite(a) and math.isfinite(b)) or a > b:
             raise ParameterError(f"{what} of {self._owner()}: the interval [t0, t1] = [{t0!r}, "
                                  f"{t1!r}] is not allowed; it needs finite t0 <= t1 [s].")
         return a, b
 
+    def _scalar(self, value: Any, name: str, what: str, units: str) -> float:
+        arr = real_array(value, name, f"{what} of {self._owner()}", units)
+        if arr.ndim:
+            raise ParameterError(f"{what} of {self._owner()}: {name} = {value!r} is not allowed; "
+                                 f"it must be a single number [{units}], not an array of shape "
+                                 f"{arr.shape}.")
+        return float(arr)
+
     def _position(self, position: Any, what: str) -> float:
         import math
 
-        try:
-            x = float(position)
-        except (TypeError, ValueError):
-            raise ParameterError(f"{what} of {self._owner()}: position = {position!r} must be a "
-                                 "number of metres.") from None
+        x = self._scalar(position, "position", what, "m")
         if not math.isfinite(x):
             raise ParameterError(f"{what} of {self._owner()}: position = {position!r} is not "
                                  "allowed; it must be a finite number of metres.")

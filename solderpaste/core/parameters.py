@@ -15,7 +15,7 @@ from typing import Any
 
 from solderpaste.core.errors import ParameterError
 
-__all__ = ["Parameter"]
+__all__ = ["Parameter", "broadcast_together", "real_array"]
 
 _KINDS = ("float", "int", "str", "bool", "floats", "strs")
 
@@ -180,3 +180,51 @@ class Parameter:
             "name": self.name, "default": self.default, "units": self.units,
             "description": self.description, "allowed": self.allowed(),
         }
+
+
+def real_array(value: Any, name: str, owner: str, units: str = ""):
+    """``value`` as a float64 numpy array, or :class:`ParameterError` naming ``name``.
+
+    The argument check every family's public methods share: a real number or a (possibly
+    empty, any-dimensional) array of real numbers is accepted, NaN and infinities included
+    (each family applies its own finiteness and range policy afterwards). Refused, instead of
+    being coerced by numpy: ``None`` (which numpy turns into NaN), strings and bytes (which
+    numpy parses), bools, complex numbers and arrays (whose imaginary part numpy would drop),
+    ragged lists and objects.
+    """
+    import numpy as np
+
+    if isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_)):
+        try:
+            value = float(value)  # a Python int beyond int64 is still a real number
+        except OverflowError:
+            pass
+    arr = None
+    if value is not None and not isinstance(value, (str, bytes, bool, np.bool_)):
+        try:
+            arr = np.asarray(value)
+        except (TypeError, ValueError):  # ragged nested sequences
+            arr = None
+    if arr is None or arr.dtype.kind not in "iuf":
+        unit = f" [{units}]" if units else ""
+        shown = repr(value)
+        shown = shown if len(shown) <= 80 else shown[:77] + "..."
+        raise ParameterError(f"{owner}: {name} = {shown} is not allowed; it must be a real "
+                             f"number or an array of real numbers{unit}, not "
+                             f"{type(value).__name__}"
+                             + (f" of {arr.dtype}" if arr is not None and arr.ndim else "")
+                             + ".")
+    return np.asarray(arr, dtype=np.float64)
+
+
+def broadcast_together(arrays: dict[str, Any], owner: str) -> list:
+    """The arrays ``{name: array}`` broadcast against each other, or :class:`ParameterError`
+    naming them and their shapes."""
+    import numpy as np
+
+    try:
+        return list(np.broadcast_arrays(*arrays.values()))
+    except ValueError:
+        shapes = ", ".join(f"{k} {np.shape(v)}" for k, v in arrays.items())
+        raise ParameterError(f"{owner}: the shapes of {shapes} do not broadcast together; "
+                             "give arrays of one shape, or shapes numpy can broadcast.") from None

@@ -54,7 +54,7 @@ from typing import Any, ClassVar
 
 from solderpaste.core.errors import ParameterError
 from solderpaste.core.model import Model
-from solderpaste.core.parameters import Parameter
+from solderpaste.core.parameters import Parameter, broadcast_together, real_array
 
 __all__ = [
     "BELOW_MIN_GAP", "BEYOND_MAX_GAP", "LubricationRangeWarning", "MIN_GAP", "PairResistance",
@@ -108,11 +108,7 @@ def checked_quantity(value: Any, name: str, owner: str, units: str, *, allow_inf
     """
     import numpy as np
 
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{owner}: {name} = {value!r} must be a number or an array of "
-                             f"numbers [{units}].") from None
+    arr = real_array(value, name, owner, units)
     ok = np.isfinite(arr) | (allow_inf & (arr == np.inf))
     if positive:
         ok &= arr > 0
@@ -252,9 +248,7 @@ class PairResistance(Model):
         NaN for a closed form, whose error against the exact function is not its own to know
         (the ``lubrication-accuracy`` study measures it).
         """
-        if which not in _WHICH:
-            raise ParameterError(f"error_estimate: which = {which!r} is not allowed; it must "
-                                 "be 'squeeze' or 'shear'.")
+        self._check_which(which, "error_estimate")
         return self._apply(which, xi, lam, errors, estimate=True)
 
     def force_along(self, radius_1, radius_2, gap, velocity, viscosity, *,
@@ -297,7 +291,10 @@ class PairResistance(Model):
         below its declared ``max_gap``: a boolean array, never an error."""
         import numpy as np
 
-        xi, lam = np.broadcast_arrays(np.asarray(xi, dtype=float), np.asarray(lam, dtype=float))
+        owner = f"in_declared_range of {self._owner()}"
+        self._check_which(which, "in_declared_range")
+        xi, lam = broadcast_together({"xi": real_array(xi, "xi", owner, "1"),
+                                      "lam": real_array(lam, "lam", owner, "1")}, owner)
         ok = self._valid_size_ratio(lam) & (xi >= self._params.get("min_gap", 0.0))
         limit = self.lubrication_limit(which)
         if limit is not None and ok.any():
@@ -325,13 +322,24 @@ class PairResistance(Model):
         checked_quantity(gap, "gap", owner, "m")
         u = checked_quantity(velocity, "velocity", owner, "m/s", positive=False)
         mu = checked_quantity(viscosity, "viscosity", owner, "Pa s")
+        broadcast_together(dict(zip(("radius_1", "radius_2", "gap", "velocity", "viscosity"),
+                                    (a1, np.asarray(radius_2, dtype=float), np.asarray(gap),
+                                     u, mu))), owner)
         xi, lam = scaled_gap(radius_1, radius_2, gap)
         resistance = self._apply(which, xi, lam, errors)
-        out = 6.0 * math.pi * mu * a1 * u * resistance
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = 6.0 * math.pi * mu * a1 * u * resistance
+        # A pair at rest feels no force, even where mu a1 overflows (not inf * 0 = NaN).
+        out = np.where((u == 0.0) & ~np.isnan(resistance), 0.0, out)
         return float(out) if np.ndim(out) == 0 else out
 
+    def _check_which(self, which, what: str) -> None:
+        if not isinstance(which, str) or which not in _WHICH:
+            raise ParameterError(f"{what} of {self._owner()}: which = {which!r} is not allowed; "
+                                 "it must be 'squeeze' or 'shear'.")
+
     def _apply(self, which, xi, lam, errors, estimate=False):
-        if errors not in _ERRORS:
+        if not isinstance(errors, str) or errors not in _ERRORS:
             raise ParameterError(f"{which} of {self._owner()}: errors = {errors!r} is not "
                                  "allowed; it must be one of 'raise', 'nan'.")
         if _is_xarray(xi) or _is_xarray(lam):
@@ -357,10 +365,11 @@ class PairResistance(Model):
     def _evaluate(self, which, xi, lam, errors, estimate):
         import numpy as np
 
-        xi = np.asarray(xi, dtype=float)
-        lam = np.asarray(lam, dtype=float)
+        owner = f"{which} of {self._owner()}"
+        xi = real_array(xi, "xi", owner, "1")
+        lam = real_array(lam, "lam", owner, "1")
         scalar = xi.ndim == 0 and lam.ndim == 0
-        xi, lam = np.broadcast_arrays(xi, lam)
+        xi, lam = broadcast_together({"xi": xi, "lam": lam}, owner)
         floor = self._params.get("min_gap", 0.0)
         ok_lam = self._valid_size_ratio(lam)
         ok_xi = xi > 0.0  # NaN fails too; +inf is an isolated pair
@@ -372,6 +381,10 @@ class PairResistance(Model):
         valid = ok_lam & ok_xi
         if not valid.all() and errors == "raise":
             raise self._domain_error(which, xi, lam, ok_xi, ok_lam, below, floor)
+        # An isolated pair (xi = inf) has exactly Stokes' drag, X = Y = 1, for every model:
+        # kernels (asymptotes above all) see finite gaps only.
+        isolated = valid & np.isinf(xi)
+        valid = valid & ~isolated
         limit = self.lubrication_limit(which)
         if limit is not None and valid.any():
             measure = np.full(xi.shape, np.nan)
@@ -403,6 +416,8 @@ class PairResistance(Model):
                 out = np.asarray(value, dtype=float).reshape(xi.shape)
             else:
                 out[valid] = value
+        if isolated.any():
+            out[isolated] = 0.0 if estimate else 1.0
         return float(out) if scalar else out
 
     def _domain_error(self, which, xi, lam, ok_xi, ok_lam, below, floor):

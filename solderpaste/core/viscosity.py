@@ -14,6 +14,7 @@ from typing import Any, ClassVar
 
 from solderpaste.core.errors import ParameterError
 from solderpaste.core.model import Model
+from solderpaste.core.parameters import broadcast_together, real_array
 
 __all__ = ["ViscosityModel", "log1m_ratio", "one_minus_ratio"]
 
@@ -135,7 +136,7 @@ class ViscosityModel(Model):
 
     # -- machinery ---------------------------------------------------------------------------
     def _apply(self, kernel, phi, phi_m, errors, what):
-        if errors not in _ERRORS:
+        if not isinstance(errors, str) or errors not in _ERRORS:
             raise ParameterError(
                 f"{what}: errors = {errors!r} is not allowed; it must be one of 'raise', 'nan'."
             )
@@ -157,7 +158,8 @@ class ViscosityModel(Model):
     def _evaluate(self, kernel, phi, phi_m, errors, what):
         import numpy as np
 
-        phi = np.asarray(phi, dtype=float)
+        owner = f"{what} of {self._owner()}"
+        phi = real_array(phi, "phi", owner, "1")
         scalar = phi.ndim == 0
         if self.uses_max_packing or phi_m is not None:
             if phi_m is None and self._needs_phi_m():
@@ -165,7 +167,7 @@ class ViscosityModel(Model):
                     f"{what} of {self._owner()}: phi_m (the maximum solid fraction) is required; "
                     "pass phi_m=... (e.g. 0.6, the thesis' random loose packing of equal spheres)."
                 )
-            pm = None if phi_m is None else np.asarray(phi_m, dtype=float)
+            pm = None if phi_m is None else real_array(phi_m, "phi_m", owner, "1")
             if pm is not None:
                 scalar = scalar and pm.ndim == 0
                 bad = ~((pm > 0.0) & (pm <= 1.0))
@@ -181,7 +183,7 @@ class ViscosityModel(Model):
         # max_solid_fraction pays per phi_m value, not per phi value.
         limit = self.max_solid_fraction(pm)
         if pm is not None and pm.ndim:
-            phi, pm = np.broadcast_arrays(phi, pm)
+            phi, pm = broadcast_together({"phi": phi, "phi_m": pm}, owner)
             if limit is not None:
                 limit = np.broadcast_to(limit, phi.shape)
         # NaN and +-inf fail these comparisons, so no separate finiteness pass is needed.

@@ -274,8 +274,12 @@ class NormalDistribution(SizeDistribution):
         mu, var = self._mu, self._sigma ** 2
         prev = np.zeros(r.shape)
         cur = self._cdf(r)
+        with np.errstate(over="ignore", invalid="ignore"):
+            # Where the density has underflowed to 0, r^j f(r) is 0 even if r^j overflows
+            # (r near the largest float), not inf * 0 = NaN.
+            tails = [np.where(f_r == 0.0, 0.0, r ** j * f_r) for j in range(int(k))]
         for j in range(int(k)):
-            boundary = (f_0 if j == 0 else 0.0) - r ** j * f_r
+            boundary = (f_0 if j == 0 else 0.0) - tails[j]
             nxt = mu * cur + var * (j * prev + boundary)
             prev, cur = cur, nxt
         return cur

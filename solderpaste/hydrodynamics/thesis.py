@@ -564,15 +564,18 @@ class ThesisAsymptote(PairResistance):
     def _squeeze(self, xi, lam):
         import numpy as np
 
+        # 2 lam^2/((1 + lam)^3 xi) as 2 u^2/((1 + lam) xi), u = lam/(1 + lam): no lam^2 to
+        # overflow (inf/inf = NaN) for a huge size ratio.
         with np.errstate(invalid="ignore", over="ignore"):
-            finite = 2.0 * lam**2 / ((1.0 + lam) ** 3 * xi)
+            u = lam / (1.0 + lam)
+            finite = 2.0 * u * u / ((1.0 + lam) * xi)
         return np.where(np.isinf(lam), 1.0 / xi, finite)
 
     def _gap_measure(self, xi, lam):
         import numpy as np
 
         with np.errstate(invalid="ignore", over="ignore"):
-            finite = xi * (1.0 + lam) ** 2 / (4.0 * lam)
+            finite = xi * (1.0 + lam) / (4.0 * (lam / (1.0 + lam)))
         return np.where(np.isinf(lam), xi / 2.0, finite)
 
     def _shear(self, xi, lam):
@@ -580,13 +583,14 @@ class ThesisAsymptote(PairResistance):
 
         wall = np.isinf(lam)
         lam_f = np.where(wall, 1.0, lam)
-        cube = (1.0 + lam_f) ** 3
+        # In u = lam/(1 + lam): 4 lam (2 + lam + 2 lam^2)/(15 (1 + lam)^3)
+        # = (4/15) u (2 - 3 u/(1 + lam)), with no lam^2 to overflow for a huge size ratio.
+        u = lam_f / (1.0 + lam_f)
         if self.across == "6.23":
-            factor = np.where(wall, 8.0 / 15.0,
-                              4.0 * lam_f * (2.0 + lam_f + 2.0 * lam_f**2) / (15.0 * cube))
+            factor = np.where(wall, 8.0 / 15.0, 4.0 / 15.0 * u * (2.0 - 3.0 * u / (1.0 + lam_f)))
         else:
-            factor = np.where(wall, 1.0 / 3.0, lam_f / (3.0 * (1.0 + lam_f)))
-        # ln(1/epsilon) = ln(4 lam) - 2 ln(1 + lam) - ln(xi), without forming epsilon
+            factor = np.where(wall, 1.0 / 3.0, u / 3.0)
+        # ln(1/epsilon) = ln 4 + ln lam - 2 ln(1 + lam) - ln(xi), without forming epsilon
         log_inv = np.where(wall, np.log(2.0) - np.log(xi),
-                           np.log(4.0 * lam_f) - 2.0 * np.log1p(lam_f) - np.log(xi))
+                           np.log(4.0) + np.log(lam_f) - 2.0 * np.log1p(lam_f) - np.log(xi))
         return factor * log_inv

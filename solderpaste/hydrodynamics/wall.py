@@ -197,6 +197,8 @@ class SphereWall(PairResistance):
         return None if self.parallel == "faxen" else self.max_gap
 
     def _evaluate(self, which, xi, lam, errors, estimate):
+        # The base class validates xi first: only then is it safe to compare.
+        out = super()._evaluate(which, xi, lam, errors, estimate)
         if which == "shear" and self.parallel == "faxen" and not estimate:
             import warnings
 
@@ -204,12 +206,12 @@ class SphereWall(PairResistance):
 
             from solderpaste.core.resistance import LubricationRangeWarning
 
-            close = np.asarray(xi) < 1.0
+            close = np.asarray(xi, dtype=float) < 1.0
             if np.any(close):
                 warnings.warn(f"shear of {self._owner()}: Faxen's reflections are meant for "
                               "gaps of a radius or more; at delta/a < 1 they underestimate the "
                               "resistance.", LubricationRangeWarning, stacklevel=4)
-        return super()._evaluate(which, xi, lam, errors, estimate)
+        return out
 
     def _squeeze(self, xi, lam):
         if self.normal == "brenner":

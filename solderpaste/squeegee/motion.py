@@ -91,6 +91,7 @@ class ConstantSpeed(MotionLaw):
         return self.speed
 
     def passage_bound(self, position: float) -> float | None:
+        position = self._position(position, "passage_bound")
         return position / self.speed if self.speed > 0.0 else None
 
 
@@ -169,6 +170,7 @@ class SinusoidalVibration(MotionLaw):
 
     def passage_bound(self, position: float) -> float | None:
         # S(t) >= V0 t - A, so the tip is past x for good once V0 t - A > x.
+        position = self._position(position, "passage_bound")
         return (position + self.amplitude) / self.speed if self.speed > 0.0 else None
 
     def crest_phase_offset(self) -> float | None:
@@ -181,20 +183,33 @@ class SinusoidalVibration(MotionLaw):
         return math.asin(math.sqrt(0.5 * one_minus_alpha)) / math.pi
 
     # -- kernels -----------------------------------------------------------------------------
+    def _phase(self, t):
+        """``omega t`` [rad]; refused where it overflows (sin(inf) would be a silent NaN)."""
+        import numpy as np
+
+        with np.errstate(over="ignore"):
+            phase = self.angular_frequency * t
+        if not np.all(np.isfinite(phase)):
+            bad = float(np.asarray(t)[~np.isfinite(phase)].flat[0])
+            raise ParameterError(f"{self._owner()}: t = {bad!r} s is not allowed; the phase "
+                                 f"omega t overflows at {self.frequency:g} Hz (|t| must stay "
+                                 f"below {np.finfo(float).max / self.angular_frequency:.3g} s).")
+        return phase
+
     def _displacement(self, t):
         import numpy as np
 
-        return self.speed * t + self.amplitude * np.sin(self.angular_frequency * t)
+        return self.speed * t + self.amplitude * np.sin(self._phase(t))
 
     def _velocity(self, t):
         import numpy as np
 
-        return self.speed + self.vibration_speed * np.cos(self.angular_frequency * t)
+        return self.speed + self.vibration_speed * np.cos(self._phase(t))
 
     def _acceleration(self, t):
         import numpy as np
 
-        return -self.acceleration_modulus * np.sin(self.angular_frequency * t)
+        return -self.acceleration_modulus * np.sin(self._phase(t))
 
     def _turning_points(self, t0, t1):
         import numpy as np
@@ -203,6 +218,23 @@ class SinusoidalVibration(MotionLaw):
         if delta is None:
             return np.empty(0)
         f = self.frequency
+        cycles = f * t1 - f * t0  # inf where f t overflows: refused below, before floor/ceil
+        if not cycles <= MAX_TURNING_POINTS:
+            raise ParameterError(
+                f"{self._owner()}: the interval [t0, t1] = [{t0:g}, {t1:g}] s holds about "
+                f"{2 * cycles:.3g} turning points at {f:g} Hz, more than the "
+                f"{MAX_TURNING_POINTS:.0e} allowed; analyse a shorter stroke.")
+        # A crest and the next trough are min(2 delta, 1 - 2 delta)/f apart: far from t = 0
+        # the float spacing of the times can exceed that, and the turning points (and so the
+        # monotone pieces) can no longer be told apart.
+        separation = min(2.0 * delta, 1.0 - 2.0 * delta) / f
+        resolution = 4.0 * math.ulp(max(abs(t0), abs(t1)))
+        if resolution >= separation:
+            raise ParameterError(
+                f"{self._owner()}: the interval [t0, t1] = [{t0:g}, {t1:g}] s is not allowed: "
+                f"times that large are resolved to {resolution:.3g} s, too coarse for turning "
+                f"points {separation:.3g} s apart at {f:g} Hz; shift the time origin closer to "
+                "the stroke.")
         k0, k1 = math.floor(f * t0) - 1, math.ceil(f * t1) + 1
         if 2 * (k1 - k0) > MAX_TURNING_POINTS:
             raise ParameterError(
