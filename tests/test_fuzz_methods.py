@@ -781,8 +781,9 @@ def test_relaxation_relax(examples):
         generator = r if rng == "rng" else unwrap(rng)
         tol, sweeps = unwrap(tolerance), unwrap(max_sweeps)
         if sweeps is None and not (isinstance(tol, float) and tol >= 1e-6):
-            # No cap with a tolerance below what rounding reaches: clarke-wiley never stops
-            # (test_clarke_wiley_stops_with_a_tolerance_below_rounding, xfail); cap it.
+            # No cap with a tolerance below what rounding reaches: clarke-wiley never stopped
+            # (fixed: test_clarke_wiley_stops_with_a_tolerance_below_rounding); the cap keeps
+            # each example short.
             sweeps = max_sweeps = 50
         out, err = call("relaxation", algorithm.relax, unwrap(state), generator,
                         tolerance=tol, max_sweeps=sweeps,
@@ -1012,10 +1013,8 @@ def test_regression_a_pair_at_rest_feels_no_force_even_when_mu_a_overflows():
     assert model.force_along(1e300, 1e300, 1e299, 0.0, 1e300) == 0.0
 
 
-@pytest.mark.xfail(strict=True, reason="bug in solderpaste/packing/clarke_wiley.py (not ours to "
-                   "edit): with max_sweeps=None and a tolerance below what rounding reaches "
-                   "(1e-300), the shrink factor 1/(1 - 0.2 mean_overlap) rounds to 1.0 and the "
-                   "loop never ends; it should stop (converged=False) or refuse the tolerance")
+# Regression: with max_sweeps=None and a tolerance below what rounding reaches (1e-300),
+# the shrink factor 1/(1 - 0.2 mean_overlap) rounded to 1.0 and the loop never ended.
 def test_clarke_wiley_stops_with_a_tolerance_below_rounding():
     from solderpaste.core.relaxation import generate_collective
 

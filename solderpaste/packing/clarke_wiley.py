@@ -74,6 +74,10 @@ from solderpaste.packing.jodrey_tory import (
 
 __all__ = ["ClarkeWileyAlgorithm", "cw_sweep_plain"]
 
+#: Shrink rounds in a row that reduce neither the worst nor the summed overlap, after which the
+#: relaxation stops unconverged: what is left is below what rounding can remove.
+STALLED_ROUNDS = 10
+
 DONE, CONVERGED, STALE = 0, 1, 2
 
 
@@ -194,6 +198,7 @@ class ClarkeWileyAlgorithm(RelaxationAlgorithm):
         worst, total = stats[1], stats[0]
         stage = 0
         round_index = 0
+        stalled = 0
         while True:
             if worst <= tolerance:
                 pi, pj = build()  # confirm on a fresh list
@@ -237,6 +242,12 @@ class ClarkeWileyAlgorithm(RelaxationAlgorithm):
                     new_worst, new_total = stats[1], stats[0]
                 stage = 0
                 round_index += 1
+                # Rounds that leave both the worst and the summed overlap where they were mean
+                # the overlaps left are below what rounding can remove (a tolerance near 1e-16
+                # or less): stop unconverged rather than loop for ever.
+                stalled = stalled + 1 if new_worst >= worst and new_total >= total else 0
+                if stalled >= STALLED_ROUNDS:
+                    break
             worst, total = new_worst, new_total
         k.overlap_stats(pos, rad, box, per, pi, pj, 1.0, stats)
         recorder.finish(converged=converged,
