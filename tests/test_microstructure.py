@@ -124,3 +124,21 @@ def test_two_touching_spheres_never_touch_after_dispersion(phi, seed):
     d = np.linalg.norm(paste.centres[0] - paste.centres[1])
     assert d > 2.0
     assert paste.packing_density == pytest.approx(phi, rel=1e-12)
+
+
+def test_every_seed_of_every_powder_is_its_own_packing():
+    # Regression: the tasks did not carry their seed index, so equal tasks were computed once
+    # and every seed after the first repeated one packing (a spread over seeds of zero).
+    import numpy as np
+
+    import solderpaste
+
+    ds = solderpaste.run({
+        "study": "microstructure", "seed": 1,
+        "models": {"distribution": ["equal", {"name": "normal", "mean": 1.0, "std": 0.1}]},
+        "parameters": {"n_particles": 120, "seeds": 3, "tolerance": 1e-3},
+        "outputs": {"variables": ["packing_density", "mean_gap"]},
+    })
+    rho = ds["packing_density"].values
+    assert rho.shape == (2, 3)
+    assert len(np.unique(rho)) == 6

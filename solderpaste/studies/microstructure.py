@@ -361,9 +361,12 @@ class MicrostructureStudy(Study):
             check_packing_size([p["n_particles"]])
             tasks = [(dist, relax, p["n_particles"], settings, options, pi == 0 and k == 0)
                      for pi, (_, dist) in enumerate(powders) for k in range(n_seeds)]
+        # Each task carries its seed index: only equal (powder, seed index) tasks are one
+        # point; without it every seed but the first would repeat one packing.
+        indexed = [(t, i % n_seeds) for i, t in enumerate(tasks)]
         start = time.perf_counter()
-        results = _unique_map(microstructure_point, tasks, executor=executor, seed=scene.seed,
-                              progress=progress, description="microstructures")
+        results = _unique_map(_indexed_microstructure, indexed, executor=executor,
+                              seed=scene.seed, progress=progress, description="microstructures")
         labels = [lab for lab, _ in powders]
         shape = (len(powders), n_seeds)
         grid = lambda key: np.array([r[key] for r in results], dtype=float).reshape(
@@ -471,6 +474,11 @@ def _pack_powders(scene, powders, relax, settings, n_particles, n_seeds, *, exec
     out = {k: np.array([r[k] for r in results], dtype=float).reshape(shape)
            for k in ("packing_density", "converged", "wall_time", "radius_relative_std")}
     return out
+
+
+def _indexed_microstructure(task, seed_index, *, seed=None):
+    """A microstructure task with its seed index (so that equal tasks are equal points)."""
+    return microstructure_point(*task, seed=seed)
 
 
 def _indexed_density(task, seed_index, *, seed=None):
