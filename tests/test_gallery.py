@@ -28,8 +28,14 @@ REQUIRED = (
 def _figures_of(page: Path) -> set[str]:
     """The figure ids a page covers: ``fig_6_08_and_6_09_...`` covers fig_6_08 and fig_6_09."""
     name = page.stem
-    kind = "table" if name.startswith("table") else "fig"
-    return {f"{kind}_{a}_{int(b):02d}" for a, b in re.findall(r"(\d)_(\d\d)", name)}
+    if name.startswith("table"):  # table_5_1_...: tables are numbered with one digit or more
+        return {f"table_{a}_{int(b)}" for a, b in re.findall(r"(\d)_(\d+)", name)}
+    return {f"fig_{a}_{int(b):02d}" for a, b in re.findall(r"(\d)_(\d\d)", name)}
+
+
+def test_page_names_give_the_figures_they_cover():
+    assert _figures_of(Path("fig_6_12_and_6_13_forces.py")) == {"fig_6_12", "fig_6_13"}
+    assert _figures_of(Path("table_5_1_statistics.py")) == {"table_5_1"}
 
 
 def test_every_named_figure_and_table_has_a_page():
