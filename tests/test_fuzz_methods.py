@@ -813,21 +813,14 @@ def test_packing_state_and_collective_generation(examples):
     from solderpaste.core.relaxation import PackingState, generate_collective
 
     @fuzz_settings(examples)
-    # Complex radii and densities below 1e-300 are left out: core/relaxation.py bugs, see
-    # test_collective_generation_refuses_complex_radii and ..._a_subnormal_density (xfail).
     @given(st.one_of(real_arrays(st.one_of(st.sampled_from(SPECIAL), st.floats(0.1, 2.0))),
-                     st.sampled_from([j for j in JUNK if not (isinstance(j, np.ndarray)
-                                                              and j.dtype.kind == "c")]
-                                     ).map(Junk)),
+                     st.sampled_from(JUNK).map(Junk)),
            maybe_junk(real_arrays(st.floats(-1.0, 5.0))),
            maybe_junk(real_arrays(st.one_of(st.sampled_from(SPECIAL), st.floats(0.5, 20.0)),
                                   max_side=3)),
            st.one_of(st.sampled_from(["walls", "periodic"]), junk),
-           st.one_of(st.floats(0.0, 1.2).filter(lambda x: x == 0 or x > 1e-300),
-                     st.sampled_from([x for x in SPECIAL if not 0 < abs(x) <= 1e-300]), junk))
+           st.one_of(st.floats(0.0, 1.2), st.sampled_from(SPECIAL), junk))
     def check(radii, centres, box, boundary, density):
-        if isinstance(unwrap(boundary), np.ndarray):
-            return  # a core/relaxation.py bug: test_packing_state_refuses_an_array_boundary
         state, err = call("relaxation", PackingState, unwrap(radii), unwrap(centres),
                           unwrap(box), unwrap(boundary),
                           names=("radii", "radius", "n_particles", "centres", "centre", "box",
@@ -837,10 +830,6 @@ def test_packing_state_and_collective_generation(examples):
         if err is None:
             assert state.radii.ndim == 1 and state.radii.size >= 2
             assert math.isfinite(state.packing_density) or state.box_volume == math.inf
-        b = unwrap(boundary)
-        if isinstance(b, np.ndarray) or (not is_junk(radii) and np.size(radii)
-                                         and np.nanmax(np.abs(as_array(radii))) > 1e100):
-            return  # core/relaxation.py bugs: the xfail tests below
         state, err = call("relaxation", generate_collective, unwrap(radii),
                           np.random.default_rng(1), initial_density=unwrap(density),
                           boundary=unwrap(boundary),
@@ -1031,10 +1020,7 @@ def test_clarke_wiley_stops_with_a_tolerance_below_rounding():
     assert err is not None or not out[1].converged
 
 
-@pytest.mark.xfail(strict=True, reason="bug in solderpaste/core/relaxation.py (not ours to "
-                   "edit): generate_collective(np.array([1+1j, 2])) accepts complex radii, "
-                   "dropping the imaginary part (np.array(..., dtype=float64)); should be a "
-                   "ParameterError naming radii")
+# Regression (found by this fuzz; was a raw or unnamed error in core/relaxation.py).
 def test_collective_generation_refuses_complex_radii():
     from solderpaste.core.relaxation import generate_collective
 
@@ -1044,10 +1030,7 @@ def test_collective_generation_refuses_complex_radii():
             generate_collective(np.array([1 + 1j, 2.0]), np.random.default_rng(1))
 
 
-@pytest.mark.xfail(strict=True, reason="bug in solderpaste/core/relaxation.py (not ours to "
-                   "edit): generate_collective(..., initial_density=5e-324) makes an infinite "
-                   "box and fails with 'every centre coordinate must be finite', naming neither "
-                   "initial_density nor its value")
+# Regression (found by this fuzz; was a raw or unnamed error in core/relaxation.py).
 def test_collective_generation_refuses_a_subnormal_density_by_name():
     from solderpaste.core.relaxation import generate_collective
 
@@ -1055,9 +1038,7 @@ def test_collective_generation_refuses_a_subnormal_density_by_name():
         generate_collective([1.0, 1.0], np.random.default_rng(1), initial_density=5e-324)
 
 
-@pytest.mark.xfail(strict=True, reason="bug in solderpaste/core/relaxation.py (not ours to "
-                   "edit): _check_boundary(np.array([1+1j, 2])) raises a raw ValueError (the "
-                   "truth value of an array) from 'boundary not in BOUNDARIES'")
+# Regression (found by this fuzz; was a raw or unnamed error in core/relaxation.py).
 def test_packing_state_refuses_an_array_boundary():
     from solderpaste.core.relaxation import generate_collective
 
@@ -1066,10 +1047,7 @@ def test_packing_state_refuses_an_array_boundary():
                             boundary=np.array([1 + 1j, 2.0]))
 
 
-@pytest.mark.xfail(strict=True, reason="bug in solderpaste/core/relaxation.py (not ours to "
-                   "edit): generate_collective([1e300, 1e300]) overflows r**3 to an infinite "
-                   "box and fails with 'every centre coordinate must be finite', naming "
-                   "neither radii nor the value")
+# Regression (found by this fuzz; was a raw or unnamed error in core/relaxation.py).
 def test_collective_generation_refuses_radii_whose_volume_overflows_by_name():
     from solderpaste.core.relaxation import generate_collective
 

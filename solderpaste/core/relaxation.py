@@ -82,11 +82,10 @@ def _owner(where: str | None) -> str:
 def _as_radii(radii: Any, where: str | None = None):
     import numpy as np
 
-    try:
-        r = np.array(radii, dtype=np.float64, copy=True)
-    except (TypeError, ValueError) as exc:
-        raise ParameterError(f"{_owner(where)}: radii must be an array of numbers [m]; "
-                             f"{exc}.") from exc
+    from solderpaste.core.parameters import real_array
+
+    # real_array refuses complex radii (numpy would drop the imaginary part), strings, None
+    r = np.array(real_array(radii, "radii", _owner(where), "m"), copy=True)
     if r.ndim != 1:
         raise ParameterError(f"{_owner(where)}: radii must be a 1-D array (one radius per "
                              f"particle), not of shape {r.shape}.")
@@ -117,7 +116,7 @@ def _as_box(box: Any, where: str | None = None):
 
 
 def _check_boundary(boundary: Any, where: str | None = None) -> str:
-    if boundary not in BOUNDARIES:
+    if not isinstance(boundary, str) or boundary not in BOUNDARIES:
         raise ParameterError(f"{_owner(where)}: boundary = {boundary!r} is not allowed; it must "
                              "be 'walls' (the thesis' container) or 'periodic' (bulk).")
     return boundary
@@ -295,8 +294,15 @@ def generate_collective(radii, rng: np.random.Generator, *,
     boundary = _check_boundary(boundary, where)
     if not isinstance(rng, np.random.Generator):
         raise ParameterError(f"{where}: rng must be a numpy.random.Generator, not {rng!r}.")
-    volume = 4.0 / 3.0 * math.pi * float(np.sum(r ** 3)) / float(initial_density)
-    box = shape * (volume / float(np.prod(shape))) ** (1.0 / 3.0)
+    with np.errstate(over="ignore"):
+        volume = 4.0 / 3.0 * math.pi * float(np.sum(r ** 3)) / float(initial_density)
+        box = shape * (volume / float(np.prod(shape))) ** (1.0 / 3.0)
+    if not np.all(np.isfinite(box)):
+        raise ParameterError(
+            f"{where}: the box for radii up to {float(r.max())!r} [m] at initial_density = "
+            f"{initial_density!r} would be {volume!r} m3, beyond floating point; give radii "
+            "in a unit nearer 1 (metres for a solder powder are about 1e-5) and an "
+            "initial_density near the thesis' 0.8.")
     check_box_fits(r, box, boundary, where=where)
     centres = rng.random((r.size, 3)) * box
     return PackingState(r, centres, box, boundary)

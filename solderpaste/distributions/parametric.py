@@ -474,9 +474,13 @@ class LognormalDistribution(SizeDistribution):
 
         if self._degenerate:
             return np.where(r >= math.exp(self._mu), self._moment(k), 0.0)
-        with np.errstate(divide="ignore"):
+        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
             t = (np.log(r) - self._mu - k * self._sigma ** 2) / self._sigma
-        return self._moment(k) * special.ndtr(t)
+            share = special.ndtr(t)
+            whole = np.exp(k * self._mu + 0.5 * k * k * self._sigma ** 2)  # inf past 1e308
+            # none of the distribution below r is none of its moment, even where E[R^k]
+            # overflows (inf * 0 would be nan)
+            return np.where(share > 0.0, whole * share, 0.0)
 
     @property
     def variance(self) -> float:
