@@ -360,7 +360,8 @@ def test_distribution_moments(examples):
                 assert err is not None
                 return
             assert err is None and not math.isnan(out) and out >= 0, (out, err)
-            if -1 <= k <= 6:
+            # (not k = -1: E[R^-1] is inf where the density is positive at r = 0, the normal's)
+            if -1 < k <= 6:
                 assert math.isfinite(out), out
             return
         out, err = call("distribution", d.partial_moment, unwrap(k), unwrap(r),
@@ -1066,6 +1067,87 @@ def test_regression_a_moment_that_overflows_is_inf(k, r):
             assert MODELS["distribution"]["normal"].moment(k) == math.inf
         else:
             assert not math.isnan(MODELS["distribution"]["mixture"].partial_moment(k, r))
+
+
+def test_regression_mixture_moment_of_a_huge_negative_order_is_inf():
+    # Was a raw OverflowError: equal's Python float power 2e-5 ** -1e300 (the mixture's atom).
+    # E[R^k] = inf: the mixture's normal component has a density > 0 at r = 0.
+    assert MODELS["distribution"]["mixture"].moment(-1e300) == math.inf
+    assert MODELS["distribution"]["equal"].moment(-1e300) == 1.0  # radius 1: 1^k
+    assert MODELS["distribution"]["equal"].replace(radius=2e-5).moment(-1e300) == math.inf
+    out = MODELS["distribution"]["equal"].replace(radius=2e-5).partial_moment(-1e300, [0.0, 1.0])
+    np.testing.assert_array_equal(out, [0.0, math.inf])
+
+
+def test_regression_lognormal_moment_that_overflows_is_inf():
+    # Was a raw OverflowError from math.exp(k t + k^2 s^2/2) (k = 700: exponent ~ 1e3).
+    d = MODELS["distribution"]["lognormal"]
+    assert d.moment(700.0) == math.inf and d.moment(-700.0) == math.inf
+    assert d.moment(1.7976931348623157e308) == math.inf  # not -inf + inf = NaN
+
+
+@pytest.mark.parametrize("k", [-1.0, -4.5, -7.5])
+def test_regression_a_divergent_negative_moment_is_inf_not_a_quadrature_number(k):
+    # E[R^k] = int_0 s^k f(s) ds diverges for k <= -1 where f(0) > 0 (the truncated normal:
+    # f(0) = 7.4e-6 for N(1, 0.2^2)). Quadrature returned 1.047 (k = -1) and -6.1e22
+    # (k = -4.5: the volume-weighted normal's moment(-7.5) was negative).
+    normal = MODELS["distribution"]["normal"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert normal.moment(k) == math.inf
+        assert normal.volume_weighted().moment(k - 3.0) == math.inf
+        np.testing.assert_array_equal(normal.partial_moment(k, [0.0, 1e-300, 1.0]),
+                                      [0.0, math.inf, math.inf])
+
+
+def test_regression_partial_moment_of_a_negative_order_at_the_smallest_subnormal():
+    # Was NaN: s^k overflows to inf for s = 5e-324, k = -0.5 (inf * f = NaN in quad). Near 0
+    # the integral is f(0) r^(k+1)/(k+1) (f flat there), f(0) = pdf(0).
+    normal = MODELS["distribution"]["normal"]
+    f0 = float(normal.pdf(0.0))
+    for k in (-0.5, -0.999):
+        got = normal.partial_moment(k, [5e-324, 1e-300])
+        np.testing.assert_allclose(got, f0 * np.array([5e-324, 1e-300]) ** (k + 1) / (k + 1),
+                                   rtol=1e-6)
+
+
+def test_regression_sphere_wall_force_at_the_largest_gap_is_stokes_drag():
+    # Was a hang (PairResistance.force_along(2, inf, 1.8e308, 2, 2), test_resistance_forces):
+    # Brenner's series at delta/a = 9e307 took sinh(alpha) = inf, so every term was NaN and
+    # the loop never met its tolerance. Far from the wall F* -> 1: 6 pi mu a U.
+    model = MODELS["resistance"]["sphere-wall"]
+    out, err = call("resistance", model.force_along, 2, math.inf, 1.7976931348623157e308, 2, 2,
+                    names=("gap",))
+    assert err is None and out == pytest.approx(6.0 * math.pi * 2 * 2 * 2, rel=1e-15)
+
+
+def test_regression_brenner_series_far_from_the_wall_is_lorentzs_reflection():
+    # Was rounding noise: sinh(alpha) times a difference of nearly equal numbers gave
+    # F* = 0.98 at delta/a = 1e8 (so (F* - 1)(1 + e) = -1.6, not 9/8), 1.18 at 1e16 and 0.0
+    # at 1e50. Lorentz (1907): F* = 1 + (9/8) a/h + O((a/h)^2), h = a (1 + delta/a).
+    from solderpaste.hydrodynamics.wall import normal_resistance_exact
+
+    e = 1e8
+    assert (normal_resistance_exact(e) - 1.0) * (1.0 + e) == pytest.approx(9 / 8, rel=1e-6)
+    for e in (1e16, 1e50, 1e200, 1.7976931348623157e308):
+        assert normal_resistance_exact(e) == 1.0
+
+
+def test_regression_a_force_whose_prefactor_overflows_is_not_nan():
+    # Was NaN (test_resistance_forces): 6 pi mu a1 U = -inf for mu = 1.8e308, a1 = 1e300,
+    # times X11A = 2 lam^2/((1 + lam)^3 xi) = 0 (lam = 1e-307: it underflows). The product is
+    # now taken in log space where it over- or underflows: 0 here (the resistance is 0 in
+    # float64), and a finite force where only the partial product overflowed.
+    model = MODELS["resistance"]["thesis-asymptote"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        out = model.force_along([1e300], 1e-7, 1e300, -1.0, 1.7976931348623157e308)
+        assert out.shape == (1,) and out[0] == 0.0
+        jo = MODELS["resistance"]["jeffrey-onishi"]
+        # the same xi = 0.1, lam = 1: 6 pi mu a1 = 6 pi 1e300 1e10 overflowed, times U = 1e-20
+        ref = jo.force_along(1e-5, 1e-5, 1e-6, 1.0, 1.0)
+        assert jo.force_along(1e10, 1e10, 1e9, 1e-20, 1e300) == pytest.approx(ref * 1e295,
+                                                                               rel=1e-12)
 
 
 # == the figure ==================================================================================

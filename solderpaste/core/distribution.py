@@ -72,6 +72,15 @@ MAX_RADIUS_TAIL = 1e-12
 MAX_RADIUS_SAMPLE_TAIL = 1e-6
 
 
+def radius_power(radius: float, k: float) -> float:
+    """``radius ** k`` [m^k] for a radius ``>= 0``: ``inf`` where it overflows and 0 where it
+    underflows (Python's float power raises OverflowError there, e.g. ``2e-5 ** -1e300``)."""
+    import numpy as np
+
+    with np.errstate(over="ignore", divide="ignore"):
+        return float(np.float64(radius) ** k)
+
+
 def _is_xarray(x: Any) -> bool:
     # An xarray object can only exist if xarray was imported: never import it ourselves here.
     xr = sys.modules.get("xarray")
@@ -158,13 +167,28 @@ class SizeDistribution(Model):
         res = out.reshape(-1)
         edges = self._quadrature_edges() if self._has_density() else [low]
         integrand = self._integrand(k)
+        # ∫_0^r s^k ds diverges for k <= -1: where the density is positive at r = 0, so does
+        # the moment, for every r > 0 (quadrature would return a finite, or negative, number).
+        diverges = k <= -1.0 and low == 0.0 and self._has_density() \
+            and float(self._pdf(np.asarray([0.0]))[0]) > 0.0
         for i, x in enumerate(flat):
-            total = float(np.sum(probs[radii <= x] * radii[radii <= x] ** k)) if radii.size else 0.0
-            if x > low and self._has_density():
+            with np.errstate(over="ignore", divide="ignore"):
+                total = float(np.sum(probs[radii <= x] * radii[radii <= x] ** k)) \
+                    if radii.size else 0.0
+            if diverges and x > low:
+                total = math.inf
+            elif x > low and self._has_density():
                 # Quantiles and kinks split the range, so that quad sees every peak (a narrow
                 # component of a mixture is easily missed by one infinite-range map).
                 cuts = [e for e in edges if e < x] + [x]
                 for a, b in zip(cuts[:-1], cuts[1:]):
+                    if a == 0.0 and k < 0.0:
+                        # s^k is singular at 0 (and overflows for subnormal s): integrate
+                        # f over u = s^(k+1)/(k+1) instead (du = s^k ds), a bounded integrand.
+                        total += integrate.quad(self._singular_integrand(k), 0.0,
+                                                b ** (k + 1.0) / (k + 1.0), limit=200,
+                                                epsabs=0.0, epsrel=1e-12)[0]
+                        continue
                     total += integrate.quad(integrand, a, b, limit=200, epsabs=0.0,
                                             epsrel=1e-12)[0]
             res[i] = total
@@ -196,6 +220,19 @@ class SizeDistribution(Model):
             with np.errstate(over="ignore"):
                 # numpy's power overflows to inf where Python's raises OverflowError
                 return 0.0 if d == 0.0 else float(np.float64(s) ** k) * d
+
+        return f
+
+    def _singular_integrand(self, k: float):
+        # f(s(u)) with s = ((k+1) u)^(1/(k+1)), for -1 < k < 0 near s = 0.
+        import numpy as np
+
+        p = k + 1.0
+
+        def f(u: float) -> float:
+            with np.errstate(over="ignore", under="ignore"):
+                s = np.float64(p * u) ** (1.0 / p)
+            return float(self._pdf(np.asarray([s]))[0])
 
         return f
 

@@ -327,8 +327,18 @@ class PairResistance(Model):
                                      u, mu))), owner)
         xi, lam = scaled_gap(radius_1, radius_2, gap)
         resistance = self._apply(which, xi, lam, errors)
-        with np.errstate(over="ignore", invalid="ignore"):
-            out = 6.0 * math.pi * mu * a1 * u * resistance
+        with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
+            out = np.asarray(6.0 * math.pi * mu * a1 * u * resistance, dtype=float)
+            # Where the product overflowed or underflowed on the way (6 pi mu a1 = inf times
+            # a resistance that has underflowed to 0 is NaN; 1e300 * 1e10 * 1e-20 is not
+            # inf), take it in log space: mu, a1 and u are finite, the resistance may be 0.
+            mu_, a1_, u_, r_ = np.broadcast_arrays(mu, a1, u, resistance)
+            redo = ~np.isnan(r_) & (u_ != 0.0) & (~np.isfinite(out) | ((out == 0.0) & (r_ != 0.0)))
+            if redo.any():
+                out = np.array(np.broadcast_to(out, redo.shape))
+                log_f = (math.log(6.0 * math.pi) + np.log(mu_[redo]) + np.log(a1_[redo])
+                         + np.log(np.abs(u_[redo])) + np.log(np.abs(r_[redo])))
+                out[redo] = np.sign(u_[redo]) * np.sign(r_[redo]) * np.exp(log_f)
         # A pair at rest feels no force, even where mu a1 overflows (not inf * 0 = NaN).
         out = np.where((u == 0.0) & ~np.isnan(resistance), 0.0, out)
         return float(out) if np.ndim(out) == 0 else out

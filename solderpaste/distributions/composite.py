@@ -20,7 +20,7 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any, ClassVar
 
-from solderpaste.core.distribution import SizeDistribution, WeightedView
+from solderpaste.core.distribution import SizeDistribution, WeightedView, radius_power
 from solderpaste.core.errors import ParameterError
 from solderpaste.core.parameters import Parameter
 
@@ -143,7 +143,7 @@ class BimodalDistribution(SizeDistribution):
 
     def _moment(self, k: float) -> float:
         radii, probs = self._atoms()
-        return float(sum(p * r ** k for r, p in zip(radii, probs)))
+        return float(sum(p * radius_power(r, k) for r, p in zip(radii, probs)))
 
     def _partial_moment(self, k, r):
         import numpy as np
@@ -151,7 +151,7 @@ class BimodalDistribution(SizeDistribution):
         radii, probs = self._atoms()
         out = np.zeros(np.shape(r))
         for radius, p in zip(radii, probs):
-            out = out + np.where(r >= radius, p * radius ** k, 0.0)
+            out = out + np.where(r >= radius, p * radius_power(radius, k), 0.0)
         return out
 
     @property

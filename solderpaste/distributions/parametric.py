@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from solderpaste.core.distribution import SizeDistribution, WeightedView
+from solderpaste.core.distribution import SizeDistribution, WeightedView, radius_power
 from solderpaste.core.errors import ParameterError
 from solderpaste.core.parameters import Parameter
 
@@ -88,12 +88,12 @@ class EqualDistribution(SizeDistribution):
         return False
 
     def _moment(self, k: float) -> float:
-        return self.radius ** k
+        return radius_power(self.radius, k)
 
     def _partial_moment(self, k, r):
         import numpy as np
 
-        return np.where(r >= self.radius, self.radius ** k, 0.0)
+        return np.where(r >= self.radius, radius_power(self.radius, k), 0.0)
 
     @property
     def variance(self) -> float:
@@ -265,7 +265,7 @@ class NormalDistribution(SizeDistribution):
         import numpy as np
 
         if self._degenerate:
-            return np.where(r >= self._mu, self._mu ** k, 0.0)
+            return np.where(r >= self._mu, radius_power(self._mu, k), 0.0)
         if not _is_integer_order(k):
             return super()._partial_moment(k, r)
         r = np.asarray(r, dtype=float)
@@ -286,7 +286,7 @@ class NormalDistribution(SizeDistribution):
 
     def _moment(self, k: float) -> float:
         if self._degenerate:
-            return self._mu ** k
+            return radius_power(self._mu, k)
         if not _is_integer_order(k):
             return super()._moment(k)
         import numpy as np
@@ -464,8 +464,15 @@ class LognormalDistribution(SizeDistribution):
     def _has_density(self) -> bool:
         return not self._degenerate
 
+    def _log_moment(self, k: float) -> float:
+        # k (t̄ + k σ_t²/2), not k t̄ + k² σ_t²/2: -inf + inf = NaN for k near 1.8e308.
+        return k * (self._mu + 0.5 * k * self._sigma ** 2)
+
     def _moment(self, k: float) -> float:
-        return math.exp(k * self._mu + 0.5 * k * k * self._sigma ** 2)
+        import numpy as np
+
+        with np.errstate(over="ignore"):
+            return float(np.exp(self._log_moment(k)))  # inf past 1e308 (math.exp raises)
 
     def _partial_moment(self, k, r):
         """``E[R^k] Phi((ln r - t̄ - k σ_t²)/σ_t)``: the log-normal's partial moments."""
@@ -477,7 +484,7 @@ class LognormalDistribution(SizeDistribution):
         with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
             t = (np.log(r) - self._mu - k * self._sigma ** 2) / self._sigma
             share = special.ndtr(t)
-            whole = np.exp(k * self._mu + 0.5 * k * k * self._sigma ** 2)  # inf past 1e308
+            whole = np.exp(self._log_moment(k))  # inf past 1e308
             # none of the distribution below r is none of its moment, even where E[R^k]
             # overflows (inf * 0 would be nan)
             return np.where(share > 0.0, whole * share, 0.0)

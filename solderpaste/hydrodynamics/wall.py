@@ -78,8 +78,10 @@ def normal_resistance_exact(gap_ratio, *, rtol: float = 1e-13):
 
     Summed until the terms fall below ``rtol`` of the total (they decay like
     ``exp(-(2n+1) alpha)``, so about ``15/alpha`` terms, ``alpha ~ sqrt(2 epsilon)``). Each
-    term is written with ``E = exp(-(2n+1) alpha)`` instead of the hyperbolic functions, so
-    nothing overflows at large ``n``. The early terms cancel to ``O(alpha^2)``, so in float64
+    term, times ``sinh alpha`` and with its ``- 1`` done by hand, is written in
+    ``q = exp(-alpha)`` and ``expm1`` instead of the hyperbolic functions, every factor at
+    most 1: nothing overflows at large ``n`` or large gaps, and the far field is Lorentz's
+    ``1 + 9/(8 (1 + epsilon))`` to full precision. The early terms cancel to ``O(alpha^2)``, so in float64
     the sum loses accuracy as the gap closes (3e-10 relative at ``epsilon = 1e-5``, tested
     against mpmath); below ``1e-5`` the near-contact form, whose relative error
     ``0.08 epsilon^2 ln(1/epsilon)`` is smaller there, is used instead.
@@ -110,24 +112,35 @@ def normal_resistance_exact(gap_ratio, *, rtol: float = 1e-13):
     if series.any():
         e = flat[series]
         # alpha = acosh(1 + e) without the cancellation of acosh near 1
-        alpha = np.log1p(e + np.sqrt(e * (2.0 + e)))
-        s1, s2 = np.sinh(alpha), np.sinh(2.0 * alpha)
-        total = np.zeros_like(e)
+        # as ln((1 + e)(1 + sqrt(e (2 + e))/(1 + e))): e (2 + e) overflows past e = 1e154,
+        # 1 + e + sqrt(...) past 9e307
+        alpha = (np.log1p(e) + np.log1p(np.sqrt(e / (1.0 + e)) * np.sqrt((2.0 + e) / (1.0 + e)))
+                 )[None, :]
+        # sinh(alpha) [bracket - 1] with the bracket's "- 1" done by hand, in q = exp(-alpha):
+        # with om(j) = 1 - q^j = -expm1(-j alpha), sinh(alpha) = om(2)/(2q) and
+        # sinh(alpha) [bracket - 1] = q^(k-3) om(2)/2 (2 q^2 om(k) + k om(4)/2 + k^2 om(2)^2/4)
+        #                             / (om(k)^2 - k^2 om(2)^2 q^(k-2)/4),
+        # every factor at most 1 (k = 2n + 1 >= 3): nothing overflows or cancels to rounding
+        # noise at large gaps (sinh(alpha) times a difference of nearly equal numbers did:
+        # F* = 0 at delta/a = 1e50, and NaN, a loop that never ended, past 1e154).
+        om2, om4, q2 = -np.expm1(-2.0 * alpha), -np.expm1(-4.0 * alpha), np.exp(-2.0 * alpha)
+        total = np.zeros(e.shape)
         n0 = 1
         block = 512
         while True:
             n = np.arange(n0, n0 + block, dtype=float)[:, None]
             k = 2.0 * n + 1.0
-            big_e = np.exp(-k * alpha[None, :])
-            numerator = (1.0 - big_e**2) + k * s2 * big_e
-            denominator = (1.0 - big_e) ** 2 - k**2 * s1**2 * big_e
+            omk = -np.expm1(-k * alpha)
+            numerator = np.exp(-(k - 3.0) * alpha) * 0.5 * om2 * (
+                2.0 * q2 * omk + 0.5 * k * om4 + 0.25 * k**2 * om2**2)
+            denominator = omk**2 - 0.25 * k**2 * om2**2 * np.exp(-(k - 2.0) * alpha)
             term = n * (n + 1.0) / ((2.0 * n - 1.0) * (2.0 * n + 3.0)) * (
-                numerator / denominator - 1.0)
+                numerator / denominator)
             total += term.sum(axis=0)
             if np.all(np.abs(term[-1]) <= rtol * np.abs(total)):
                 break
             n0 += block
-        out[series] = 4.0 / 3.0 * s1 * total
+        out[series] = 4.0 / 3.0 * total
     return _out(out.reshape(np.shape(eps)))
 
 
