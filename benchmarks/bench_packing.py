@@ -14,7 +14,9 @@ Options: ``--seeds S`` (reproduce, default 10), ``--max-n N`` (scaling, default 
 
 Every timing is after a JIT warm-up (the kernels are compiled and cached on the first run)
 and is wall-clock ``time.perf_counter``; peak memory is the process' maximum resident set.
-The targets (issue 3): 3 000 equal spheres to d-epsilon = 1e-4 in under 1 s, 10^5 in under
+The relaxation runs with its defaults: above 30 000 particles a walled box scales its
+centres when it expands (``expansion = "auto"``; the thesis' re-centring leaves 10^5
+particles unrelaxed). The targets (issue 3): 3 000 equal spheres to d-epsilon = 1e-4 in under 1 s, 10^5 in under
 60 s, 10^6 in under 15 min within 2 GiB, cost per sweep ~ N^k with k <= 1.1 from 10^4 to
 10^6, and a speed-up against the plain O(N^2) reading at N = 3 000.
 """
@@ -61,6 +63,22 @@ def radii_for(kind: str | None, std: float, n: int, rng) -> np.ndarray:
 
 def warm_up() -> None:
     rng = np.random.default_rng(0)
+    # Every kernel, those of large packings (planned sweeps, the Z-order layout, the 'grow'
+    # screen) included: forced on at 300 particles, with 'grow' from the first round.
+    limits = {name: getattr(CellGrid, name) for name in
+              ("SCHEDULE_MIN_N", "MORTON_MIN_N", "GROW_SCREEN_MIN_N")}
+    short = RelocationAlgorithm(first_pass_blocks=2, blocks_per_round=3, grow_first_round=1)
+    try:
+        for name in limits:
+            setattr(CellGrid, name, 0)
+        for boundary in ("walls", "periodic"):
+            state = generate_collective(np.abs(rng.normal(1.0, 0.2, 300)) + 0.1, rng,
+                                        boundary=boundary)
+            final, _ = short.relax(state, rng, tolerance=1e-3, max_sweeps=800)
+            st.contact_numbers(final)
+    finally:
+        for name, value in limits.items():
+            setattr(CellGrid, name, value)
     for boundary in ("walls", "periodic"):
         state = generate_collective(np.abs(rng.normal(1.0, 0.2, 300)) + 0.1, rng,
                                     boundary=boundary)

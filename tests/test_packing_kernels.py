@@ -144,6 +144,67 @@ def test_lists_and_cells_agree_from_the_thesis_dense_start():
     np.testing.assert_array_equal(with_lists.centres(), without.centres())
 
 
+class _ScheduledGrid(CellGrid):
+    # The memory-friendly order and the Z-order layout at any size (by default from 50 000).
+    SCHEDULE_MIN_N = 0
+    MORTON_MIN_N = 0
+
+
+@pytest.mark.parametrize("periodic", [False, True])
+@pytest.mark.parametrize("spread", [0.0, 1.2])
+def test_the_z_order_layout_finds_exactly_the_pairs_a_brute_force_scan_finds(periodic, spread):
+    rng = np.random.default_rng(13)
+    centres, radii, box = random_state(rng, 300, spread=spread, periodic=periodic)
+    grid = _ScheduledGrid(centres, radii, box, periodic=periodic)
+    for gap in (0.0, 0.3):
+        i, j, _ = grid.pairs(gap)
+        assert set(zip(i.tolist(), j.tolist())) == brute_pairs(centres, radii, box, periodic,
+                                                               gap)
+    np.testing.assert_array_equal(grid.centres(), centres)
+
+
+@pytest.mark.parametrize("periodic", [False, True])
+def test_scheduled_sweeps_equal_the_plain_reading_bit_for_bit(periodic):
+    # The sweep run in slot order, each particle once its earlier neighbours are done: the
+    # same sweep, in the random order of the plain reading, to the last bit.
+    rng = np.random.default_rng(8)
+    centres, radii, box = random_state(rng, 300, spread=0.25, periodic=periodic, density=0.55)
+    grid = _ScheduledGrid(centres, radii, box, periodic=periodic)
+    grid.schedule = False
+    for _ in range(200):  # until the moves are small: the scheduled order needs that
+        grid.sweep(np.argsort(rng.random(radii.size)))
+    grid.schedule = True
+    x = grid.centres()
+    for _ in range(30):
+        order = np.argsort(rng.random(radii.size))
+        grid.calm = True
+        total, worst, met = grid.sweep(order)
+        x, stats = sweep_reference(x, radii, box, periodic, order)
+        assert (total, worst, met) == tuple(stats)
+        np.testing.assert_array_equal(grid.centres(), x)
+    assert grid.scheduled > 10
+
+
+def test_a_scheduled_sweep_whose_particle_leaves_its_budget_gives_up_and_sweeps_in_order():
+    # From the thesis' dense start the first moves exceed the list budgets: told that the last
+    # sweep was calm, the grid tries the scheduled order, finds a particle leaving its budget,
+    # puts the centres back and sweeps sequentially: the result is still the plain one.
+    from solderpaste.core.relaxation import generate_collective
+
+    rng = np.random.default_rng(0)
+    state = generate_collective(np.ones(400), rng)
+    grid = _ScheduledGrid(state.centres, state.radii, state.box, periodic=False)
+    x = state.centres.copy()
+    for _ in range(6):
+        order = np.argsort(rng.random(400))
+        grid.calm, grid.long_moves = True, 0
+        total, worst, met = grid.sweep(order)
+        x, stats = sweep_reference(x, state.radii, state.box, False, order)
+        assert (total, worst, met) == tuple(stats)
+        np.testing.assert_array_equal(grid.centres(), x)
+    assert grid.aborted > 0
+
+
 @pytest.mark.parametrize("insertion", ["sorted", "as-printed"])
 def test_grow_equals_the_plain_reading(insertion):
     rng = np.random.default_rng(5)

@@ -54,6 +54,36 @@ def test_numba_and_plain_readings_give_the_same_packing(boundary, powder):
     assert h_fast.final_mean_overlap == pytest.approx(h_plain.final_mean_overlap, rel=1e-12)
 
 
+@pytest.mark.parametrize("boundary", ["walls", "periodic"])
+def test_the_readings_agree_when_the_sweeps_run_in_the_memory_friendly_order(boundary,
+                                                                            monkeypatch):
+    # Large packings sweep in a planned order, each particle once its earlier neighbours are
+    # done, and 'grow' screens the particles first (50 000 and 8000 particles and up); forced
+    # here at 200, the packing is the plain reading's.
+    scheduled = []
+    may = CellGrid._may_schedule
+
+    def counting(self, *args):
+        ok = may(self, *args)
+        scheduled.append(ok)
+        return ok
+
+    monkeypatch.setattr(CellGrid, "SCHEDULE_MIN_N", 0)
+    monkeypatch.setattr(CellGrid, "MORTON_MIN_N", 0)
+    monkeypatch.setattr(CellGrid, "GROW_SCREEN_MIN_N", 0)
+    monkeypatch.setattr(CellGrid, "_may_schedule", counting)
+    rng = np.random.default_rng(4)
+    radii = np.abs(rng.normal(1.0, 0.2, 200)) + 0.05
+    state = generate_collective(radii, rng, boundary=boundary, initial_density=0.7)
+    (fast, h_fast), (plain, h_plain) = both_readings(RelocationAlgorithm(**SHORT), state, 9,
+                                                     tolerance=1e-3)
+    assert sum(scheduled) > 20
+    assert h_fast.counters == h_plain.counters and h_fast.counters["grown"] > 0
+    np.testing.assert_allclose(fast.centres, plain.centres, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(fast.radii, plain.radii, rtol=1e-14)
+    np.testing.assert_array_equal(h_fast.overlap_count, h_plain.overlap_count)
+
+
 def test_the_readings_agree_when_the_walled_box_scales_its_particles():
     rng = np.random.default_rng(7)
     state = generate_collective(np.abs(rng.normal(1.0, 0.15, 120)), rng)
@@ -62,6 +92,24 @@ def test_the_readings_agree_when_the_walled_box_scales_its_particles():
     assert h_fast.counters["expansions"] > 0
     np.testing.assert_allclose(fast.centres, plain.centres, rtol=0, atol=1e-12)
     np.testing.assert_allclose(fast.box, plain.box, rtol=1e-14)
+
+
+@pytest.mark.parametrize("above, same_as", [(1000, "recentre"), (100, "scale")])
+def test_auto_expansion_recentres_small_walled_packings_and_scales_large_ones(above, same_as):
+    # 120 particles: at or below expansion_scale_above the thesis' re-centring, above it the
+    # scaling, to the bit; and the plain reading makes the same choice.
+    rng = np.random.default_rng(7)
+    state = generate_collective(np.abs(rng.normal(1.0, 0.15, 120)), rng)
+    auto = RelocationAlgorithm(**SHORT, expansion_scale_above=above)
+    assert auto.params["expansion"] == "auto"
+    a, b = same_stream(2)
+    fixed, _ = RelocationAlgorithm(**SHORT, expansion=same_as).relax(state, a, tolerance=1e-3)
+    chosen, history = auto.relax(state, b, tolerance=1e-3)
+    assert history.counters["expansions"] > 0
+    np.testing.assert_array_equal(chosen.centres, fixed.centres)
+    np.testing.assert_array_equal(chosen.box, fixed.box)
+    plain, _ = relax_reference(auto, state, np.random.default_rng(2), tolerance=1e-3)
+    np.testing.assert_allclose(plain.centres, chosen.centres, rtol=0, atol=1e-12)
 
 
 def test_the_readings_agree_with_the_printed_grow_rules():

@@ -17,8 +17,9 @@ ratio of 4000 is twelve levels).
 The cells are kept exact while the particles move: a relocated particle that leaves its cell is
 moved to its new one at once (the sweeps are Gauss-Seidel: each particle sees the others where
 they are now). At every rebuild (after a box expansion) the particle arrays are re-sorted by
-level and cell, so that the particles of a cell lie together in memory; :class:`CellGrid` hides
-this order (*slots*) behind the particles' own indices (*ids*).
+level and cell, the cells of a level along a Z-order (Morton) curve, so that the particles of
+a cell lie together in memory and its neighbours in every direction lie near; :class:`CellGrid`
+hides this order (*slots*) behind the particles' own indices (*ids*), which stay the caller's.
 
 Neighbour lists
 ---------------
@@ -35,6 +36,29 @@ neighbours' lists, which have some spare room. Where that fails (a list is full)
 *escapes*: it and every particle it may come near (*marked*) search the cells instead, until
 the lists are rebuilt. Which way a particle finds its neighbours changes nothing in the result:
 both ways find exactly the particles it overlaps, and sum them in increasing id.
+
+The sweep order and memory
+--------------------------
+The thesis sweeps the particles in a random order (5.3.2 A), and so does every sweep here:
+the result is that of the random order. Executed in that order, though, each particle is a
+jump to another place in memory, and above about 10^4 particles the sweep waits on memory
+more than it computes. A large packing (:attr:`CellGrid.SCHEDULE_MIN_N`) whose lists are in
+use and whose moves are small therefore runs each sweep in a *planned* order
+(:func:`_plan_sweep`, :func:`_sweep_planned`): a particle reads only the particles of its
+list, so it may run as soon as those of them that come before it in the random order have
+run and before those that come after it, wherever the others are; the plan takes the
+particles in slot (spatial) order under that rule. Every particle then reads exactly the
+centres it reads in the random order, and the packing is the same to the last bit. The plan
+is made once for a sweep order and reused while the lists stay as they are (the ten sweeps of
+a block share their order); a particle about to leave its list budget, which could make its
+list miss a neighbour, makes the sweep give up, put the centres back and run in the random
+order.
+
+The 'grow' step, in the random order too, first marks in slot order the few particles it
+can act on (away from the walls, with at most ``max_contacts`` overlaps); a particle that
+grows marks its neighbourhood, and the unmarked particles are passed over without a look
+at their data, with the result a look would give. :func:`_measure` visits the particles in
+slot order and adds their sums in increasing id.
 
 Agreement with the plain reading
 --------------------------------
@@ -60,15 +84,17 @@ MAX_LEVELS = 12
 #: ``sqrt(d2) < rr`` has ``d2 < rr^2 (1 + 4 eps)``.
 _REJECT = 1.0 + 1e-9
 #: Status codes of the kernels.
-OK, OVERFLOW, NONPOSITIVE = 0, 1, 2
+OK, OVERFLOW, NONPOSITIVE, ABORTED = 0, 1, 2, 3
 #: Particle modes with lists: listed, marked (searches the cells), escaped (searches the cells
 #: and marks the particles it comes near).
 LISTED, MARKED, ESCAPED = 0, 1, 2
+#: A sweep counts the moves longer than this fraction of the list budget (stats[4]).
+QUARTER = 0.25
 
 
 # -- grid construction --------------------------------------------------------------------------
 @njit(cache=True)
-def _build(pos, rad, box, max_levels, room, room_fraction):
+def _build(pos, rad, box, max_levels, room, room_fraction, morton):
     """Levels, cells and the slot order (by level, then cell) of a new grid."""
     n = rad.shape[0]
     r_max = rad.max()
@@ -112,9 +138,25 @@ def _build(pos, rad, box, max_levels, room, room_fraction):
         c = _cell_index(level[i], pos[i, 0], pos[i, 1], pos[i, 2], lvl_inv, lvl_n, lvl_off)
         cell_of[i] = c
         counts[c] += 1
-    start = np.zeros(total + 1, np.int64)
-    for c in range(total):
-        start[c + 1] = start[c] + counts[c]
+    # The slots go cell by cell along a Z-order (Morton) curve of each level's cells: the
+    # neighbours of a particle then sit near it in memory in all three directions, not only
+    # along x (a scan in slot order keeps a small neighbourhood in the caches).
+    key = np.empty(total, np.int64)
+    for k in range(n_lev):
+        m0, m1 = lvl_n[k, 0], lvl_n[k, 1]
+        for c in range(lvl_off[k + 1] - lvl_off[k]):
+            ix = c % m0
+            iy = (c // m0) % m1
+            iz = c // (m0 * m1)
+            key[lvl_off[k] + c] = ((k << 60) | _morton(ix, iy, iz)) if morton else lvl_off[k] + c
+    cell_order = np.argsort(key)
+    start = np.zeros(total + 1, np.int64)  # the first slot of each cell
+    p = 0
+    for q in range(total):
+        c = cell_order[q]
+        start[c] = p
+        p += counts[c]
+    start[total] = p
     fill = start[:total].copy()
     perm = np.empty(n, np.int64)  # perm[new slot] = old slot
     for i in range(n):
@@ -136,6 +178,18 @@ def _build(pos, rad, box, max_levels, room, room_fraction):
         new_cell[s] = c
         new_level[s] = level[i]
     return perm, new_level, new_cell, members, counts, lvl_rmax, lvl_inv, lvl_n, lvl_off
+
+
+@njit(cache=True)
+def _morton(ix, iy, iz):
+    """The Z-order key of a cell: the bits of its three indices (each below 2^20)
+    interleaved."""
+    key = 0
+    for b in range(20):
+        key |= ((ix >> b) & 1) << (3 * b)
+        key |= ((iy >> b) & 1) << (3 * b + 1)
+        key |= ((iz >> b) & 1) << (3 * b + 2)
+    return key
 
 
 @njit(cache=True)
@@ -413,15 +467,59 @@ def _repair(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra):
               lists)
 
 
+@njit(cache=True)
+def _cell_sums(s, x, y, z, r, worst, parts, grid, box, periodic, bufs):
+    """The sums of a relocation (5.19), (5.20) over the particles that slot ``s`` at
+    ``(x, y, z)`` overlaps, found in the cells and taken in increasing id: ``(sx, sy, sz,
+    summed relative overlap, maximum relative overlap so far, overlaps, moves)``. Out of the
+    sweep's loop, which lists keep lean."""
+    cand, ov_id, ov_v, order = bufs
+    m = _collect(s, x, y, z, r, 0.0, parts, grid, box, periodic, bufs)
+    _sort_by_id(ov_id, m, order)
+    sx = 0.0
+    sy = 0.0
+    sz = 0.0
+    srel = 0.0
+    moved = 0
+    for q in range(m):
+        v = order[q]
+        d = ov_v[v, 3]
+        rr = ov_v[v, 4]
+        rel = (rr - d) / r
+        srel += rel
+        if rel > worst:
+            worst = rel
+        if d > 0.0:  # coincident centres give no direction to move in (Appendix 1)
+            g = (rr - d) / d
+            sx += ov_v[v, 0] * g
+            sy += ov_v[v, 1] * g
+            sz += ov_v[v, 2] * g
+            moved += 1
+    return sx, sy, sz, srel, worst, m, moved
+
+
 # -- the relocation sweep (5.19), (5.20) ---------------------------------------------------------
 @njit(cache=True)
 def _sweep(start, order_slots, parts, grid, box, periodic, bufs, stats, half_skin, use_lists,
            lists, mark_extra):
+    """One Gauss-Seidel sweep (see :func:`_sweep_body`), compiled apart for walls and for a
+    periodic box: the boundary test then folds away from the inner loops."""
+    if periodic:
+        return _sweep_body(start, order_slots, parts, grid, box, True, bufs, stats, half_skin,
+                           use_lists, lists, mark_extra)
+    return _sweep_body(start, order_slots, parts, grid, box, False, bufs, stats, half_skin,
+                       use_lists, lists, mark_extra)
+
+
+@njit(cache=True, inline="always")
+def _sweep_body(start, order_slots, parts, grid, box, periodic, bufs, stats, half_skin,
+                use_lists, lists, mark_extra):
     """One Gauss-Seidel sweep in ``order_slots`` (the sweep order, as slots) from ``start``.
 
     Each particle moves to the mean of the positions at which it would just touch each
     particle it overlaps (5.19), (5.20). ``stats`` accumulates (summed relative overlap,
-    maximum relative overlap, overlaps met, moves longer than the list budget). Returns
+    maximum relative overlap, overlaps met, moves longer than the list budget, moves longer
+    than a quarter of it). Returns
     ``(next position, status)``: status OVERFLOW means a cell was full and the grid must be
     rebuilt before going on from there.
     """
@@ -430,10 +528,14 @@ def _sweep(start, order_slots, parts, grid, box, periodic, bufs, stats, half_ski
     nbr_start, nbr_len, nbr, x_list, mode, marked = lists
     lvl_rmax, lvl_inv, lvl_n, lvl_off, members, counts, cell_of, level_of = grid
     n = order_slots.shape[0]
+    box0 = box[0]  # in registers: the compiler cannot know that box is not written
+    box1 = box[1]
+    box2 = box[2]
     total = stats[0]
     worst = stats[1]
     met = stats[2]
     far = stats[3]
+    longest = stats[4]
     status = OK
     stop = n
     for t in range(start, n):
@@ -452,9 +554,9 @@ def _sweep(start, order_slots, parts, grid, box, periodic, bufs, stats, half_ski
             a = nbr_start[s]
             for q in range(a, a + nbr_len[s]):
                 c = nbr[q]
-                dx = _image(x - pos[c, 0], box[0], periodic)
-                dy = _image(y - pos[c, 1], box[1], periodic)
-                dz = _image(z - pos[c, 2], box[2], periodic)
+                dx = _image(x - pos[c, 0], box0, periodic)
+                dy = _image(y - pos[c, 1], box1, periodic)
+                dz = _image(z - pos[c, 2], box2, periodic)
                 d2 = dx * dx + dy * dy + dz * dz
                 rr = r + rad[c]
                 if d2 >= rr * rr * _REJECT:
@@ -473,48 +575,36 @@ def _sweep(start, order_slots, parts, grid, box, periodic, bufs, stats, half_ski
                         sz += dz * g
                         moved += 1
         else:
-            m = _collect(s, x, y, z, r, 0.0, parts, grid, box, periodic, bufs)
-            _sort_by_id(ov_id, m, order)
+            sx, sy, sz, srel, worst, m, moved = _cell_sums(s, x, y, z, r, worst, parts, grid,
+                                                           box, periodic, bufs)
             met += m
-            for q in range(m):
-                v = order[q]
-                d = ov_v[v, 3]
-                rr = ov_v[v, 4]
-                rel = (rr - d) / r
-                srel += rel
-                if rel > worst:
-                    worst = rel
-                if d > 0.0:  # coincident centres give no direction to move in (Appendix 1)
-                    g = (rr - d) / d
-                    sx += ov_v[v, 0] * g
-                    sy += ov_v[v, 1] * g
-                    sz += ov_v[v, 2] * g
-                    moved += 1
         total += srel
         if moved > 0:
             x = x + sx / moved
             y = y + sy / moved
             z = z + sz / moved
-        x = _place(x, r, box[0], periodic)
-        y = _place(y, r, box[1], periodic)
-        z = _place(z, r, box[2], periodic)
-        step = max(abs(_image(x - pos[s, 0], box[0], periodic)),
-                   abs(_image(y - pos[s, 1], box[1], periodic)),
-                   abs(_image(z - pos[s, 2], box[2], periodic)))
+        x = _place(x, r, box0, periodic)
+        y = _place(y, r, box1, periodic)
+        z = _place(z, r, box2, periodic)
+        step = max(abs(_image(x - pos[s, 0], box0, periodic)),
+                   abs(_image(y - pos[s, 1], box1, periodic)),
+                   abs(_image(z - pos[s, 2], box2, periodic)))
         if step == 0.0:
             continue
         pos[s, 0] = x
         pos[s, 1] = y
         pos[s, 2] = z
-        if step > half_skin * r:
+        b = half_skin * r
+        if step > b:
             far += 1
+        if step > QUARTER * b:
+            longest += 1
         if use_lists:
             # Inline and cheap in the common case: the particle is within its budget. The
             # budget is Euclidean: the lists rest on |l - l_L| <= |x - x_L| + |x_j - x_L,j|.
-            gx = _image(x - x_list[s, 0], box[0], periodic)
-            gy = _image(y - x_list[s, 1], box[1], periodic)
-            gz = _image(z - x_list[s, 2], box[2], periodic)
-            b = half_skin * r
+            gx = _image(x - x_list[s, 0], box0, periodic)
+            gy = _image(y - x_list[s, 1], box1, periodic)
+            gz = _image(z - x_list[s, 2], box2, periodic)
             if mode[s] == ESCAPED or gx * gx + gy * gy + gz * gz > b * b:
                 _repair(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra)
         new = _cell_index(level_of[s], x, y, z, lvl_inv, lvl_n, lvl_off)
@@ -526,7 +616,253 @@ def _sweep(start, order_slots, parts, grid, box, periodic, bufs, stats, half_ski
     stats[1] = worst
     stats[2] = met
     stats[3] = far
+    stats[4] = longest
     return stop, status
+
+
+@njit(cache=True)
+def _relist_drifted(parts, grid, box, periodic, bufs, half_skin, lists, mark_extra, limit):
+    """Re-list every listed slot farther than ``limit`` radii from its list position (in slot
+    order: only the lists change, not the packing). Returns how many."""
+    pos, rad = parts[0], parts[1]
+    x_list, mode = lists[3], lists[4]
+    count = 0
+    for s in range(pos.shape[0]):
+        gx = _image(pos[s, 0] - x_list[s, 0], box[0], periodic)
+        gy = _image(pos[s, 1] - x_list[s, 1], box[1], periodic)
+        gz = _image(pos[s, 2] - x_list[s, 2], box[2], periodic)
+        b = limit * rad[s]
+        if mode[s] == LISTED and gx * gx + gy * gy + gz * gz > b * b:
+            _relist(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra)
+            count += 1
+    return count
+
+
+@njit(cache=True)
+def _plan_sweep(order_slots, nbr_start, nbr_len, nbr, rank, npred, done, stack, plan):
+    """An order of execution for a sweep in ``order_slots`` (slots) that gives the sweep's
+    result and walks through memory: ``plan`` (slots), with ``rank[slot]`` the place of each
+    in the sweep order.
+
+    Particle ``s`` reads the centres of its list only and writes its own, so two updates
+    commute unless one particle is in the other's list. ``s`` is put into the plan only when
+    every particle of its list that comes before it in the sweep order is in it; a particle
+    after it that holds ``s`` in its list waits for ``s`` the same way. So in the planned
+    order every particle reads exactly the centres it reads in the sweep order. The plan is a
+    scan of the slots (a Z-order curve through space) that takes each particle whose
+    predecessors are in, and right after it the particles behind the scan that it was the
+    last predecessor of (counted in ``npred``; they are its neighbours); a few passes over
+    the leftovers finish (a list entry that is not mutual only delays a particle to them).
+    """
+    n = order_slots.shape[0]
+    for t in range(n):
+        rank[order_slots[t]] = t
+    for s in range(n):
+        done[s] = 0
+        rs = rank[s]
+        k = 0
+        for p in range(nbr_start[s], nbr_start[s] + nbr_len[s]):
+            k += 1 if rank[nbr[p]] < rs else 0  # no branch: the outcome is random
+        npred[s] = k
+    front = 0
+    top = 0
+    k = 0
+    while True:
+        if top > 0:
+            top -= 1
+            s = stack[top]
+        elif front < n:
+            s = front
+            front += 1
+            if npred[s] != 0:
+                continue
+        else:
+            break
+        if done[s]:
+            continue
+        rs = rank[s]
+        a = nbr_start[s]
+        e = a + nbr_len[s]
+        ready = True
+        for p in range(a, e):
+            c = nbr[p]
+            if rank[c] < rs and done[c] == 0:
+                ready = False
+                break
+        if not ready:
+            continue
+        done[s] = 1
+        plan[k] = s
+        k += 1
+        for p in range(a, e):
+            c = nbr[p]
+            later = 1 if rank[c] > rs else 0  # no branch: the outcome is random
+            left = npred[c] - later
+            npred[c] = left
+            if later == 1 and left == 0 and c < front:
+                stack[top] = c
+                top += 1
+    while k < n:  # the leftovers; the earliest in the sweep order is always ready
+        for s in range(n):
+            if done[s]:
+                continue
+            rs = rank[s]
+            ready = True
+            for p in range(nbr_start[s], nbr_start[s] + nbr_len[s]):
+                c = nbr[p]
+                if rank[c] < rs and done[c] == 0:
+                    ready = False
+                    break
+            if ready:
+                done[s] = 1
+                plan[k] = s
+                k += 1
+
+
+@njit(cache=True)
+def _sweep_planned(parts, grid, box, periodic, stats, half_skin, lists, work):
+    """:func:`_sweep_planned_body`, compiled apart for walls and for a periodic box."""
+    if periodic:
+        return _sweep_planned_body(parts, grid, box, True, stats, half_skin, lists, work)
+    return _sweep_planned_body(parts, grid, box, False, stats, half_skin, lists, work)
+
+
+@njit(cache=True, inline="always")
+def _sweep_planned_body(parts, grid, box, periodic, stats, half_skin, lists, work):
+    """The sweep of :func:`_sweep` (list path), executed in the order of its plan
+    (:func:`_plan_sweep`): the same result, with the data streaming through the caches.
+
+    The plan holds while every particle is listed and within its list budget: the caller
+    re-lists the drifted particles and plans again where that changed a list, and a particle
+    that would leave its budget in this sweep makes it give up: the centres are put back
+    (the cells may be stale: the caller re-cells) and the caller sweeps in the sweep order.
+    ``stats`` as in :func:`_sweep` (the summed relative overlap is added up in the sweep
+    order, as there). Returns OK, ABORTED, or OVERFLOW (done, but a cell was full: a
+    particle sits in a stale cell and the caller must rebuild).
+    """
+    # Every array is taken out of its tuple once, here.
+    pos = parts[0]
+    rad = parts[1]
+    nbr_start = lists[0]
+    nbr_len = lists[1]
+    nbr = lists[2]
+    x_list = lists[3]
+    lvl_inv = grid[1]
+    lvl_n = grid[2]
+    lvl_off = grid[3]
+    members = grid[4]
+    counts = grid[5]
+    cell_of = grid[6]
+    level_of = grid[7]
+    rank = work[0]
+    plan = work[3]
+    srel_t = work[5]
+    backup = work[6]
+    n = pos.shape[0]
+    for s in range(n):
+        backup[s, 0] = pos[s, 0]
+        backup[s, 1] = pos[s, 1]
+        backup[s, 2] = pos[s, 2]
+    box0 = box[0]
+    box1 = box[1]
+    box2 = box[2]
+    worst = stats[1]
+    met = stats[2]
+    far = stats[3]
+    longish = stats[4]
+    status = OK
+    for t in range(n):
+        s = plan[t]
+        x = pos[s, 0]
+        y = pos[s, 1]
+        z = pos[s, 2]
+        r = rad[s]
+        sx = 0.0
+        sy = 0.0
+        sz = 0.0
+        srel = 0.0
+        moved = 0
+        a = nbr_start[s]
+        for q in range(a, a + nbr_len[s]):
+            c = nbr[q]
+            dx = _image(x - pos[c, 0], box0, periodic)
+            dy = _image(y - pos[c, 1], box1, periodic)
+            dz = _image(z - pos[c, 2], box2, periodic)
+            d2 = dx * dx + dy * dy + dz * dz
+            rr = r + rad[c]
+            if d2 >= rr * rr * _REJECT:
+                continue
+            d = math.sqrt(d2)
+            if d < rr:
+                met += 1
+                rel = (rr - d) / r
+                srel += rel
+                if rel > worst:
+                    worst = rel
+                if d > 0.0:
+                    g = (rr - d) / d
+                    sx += dx * g
+                    sy += dy * g
+                    sz += dz * g
+                    moved += 1
+        srel_t[rank[s]] = srel
+        if moved > 0:
+            x = x + sx / moved
+            y = y + sy / moved
+            z = z + sz / moved
+        x = _place(x, r, box0, periodic)
+        y = _place(y, r, box1, periodic)
+        z = _place(z, r, box2, periodic)
+        step = max(abs(_image(x - pos[s, 0], box0, periodic)),
+                   abs(_image(y - pos[s, 1], box1, periodic)),
+                   abs(_image(z - pos[s, 2], box2, periodic)))
+        if step == 0.0:
+            continue
+        gx = _image(x - x_list[s, 0], box0, periodic)
+        gy = _image(y - x_list[s, 1], box1, periodic)
+        gz = _image(z - x_list[s, 2], box2, periodic)
+        b = half_skin * r
+        if gx * gx + gy * gy + gz * gz > b * b:
+            status = ABORTED  # its list may miss a particle it would now overlap
+            break
+        pos[s, 0] = x
+        pos[s, 1] = y
+        pos[s, 2] = z
+        if step > b:
+            far += 1
+        if step > QUARTER * b:
+            longish += 1
+        new = _cell_index(level_of[s], x, y, z, lvl_inv, lvl_n, lvl_off)
+        if new != cell_of[s] and not _move_to_cell(s, new, cell_of, members, counts):
+            status = OVERFLOW  # it stays in its old cell until the caller rebuilds
+    if status == ABORTED:
+        for u in range(n):
+            pos[u, 0] = backup[u, 0]
+            pos[u, 1] = backup[u, 1]
+            pos[u, 2] = backup[u, 2]
+        return ABORTED
+    total = stats[0]
+    for t in range(n):
+        total += srel_t[t]
+    stats[0] = total
+    stats[1] = worst
+    stats[2] = met
+    stats[3] = far
+    stats[4] = longish
+    return status
+
+
+@njit(cache=True)
+def _recell(pos, grid):
+    """Put every slot into the cell of its centre; False if a cell overflowed."""
+    lvl_rmax, lvl_inv, lvl_n, lvl_off, members, counts, cell_of, level_of = grid
+    ok = True
+    for s in range(pos.shape[0]):
+        new = _cell_index(level_of[s], pos[s, 0], pos[s, 1], pos[s, 2], lvl_inv, lvl_n,
+                          lvl_off)
+        if new != cell_of[s] and not _move_to_cell(s, new, cell_of, members, counts):
+            ok = False
+    return ok
 
 
 @njit(cache=True)
@@ -559,30 +895,36 @@ def _displace(new_pos, parts, grid, box, periodic, bufs, half_skin, use_lists, l
 
 
 @njit(cache=True)
-def _measure(parts, grid, box, periodic, bufs, stats):
+def _measure(parts, grid, box, periodic, bufs, stats, part):
     """The overlaps of the whole state: stats = (summed relative overlap over ordered pairs,
-    maximum relative overlap, overlapping pairs)."""
+    maximum relative overlap, overlapping pairs).
+
+    The particles are visited in slot (spatial) order, each one's overlaps summed in
+    increasing id into ``part[id]``; the parts are then added in increasing id, as the plain
+    reading adds them.
+    """
     pos, rad, ids, where = parts
     cand, ov_id, ov_v, order = bufs
     n = where.shape[0]
-    total = 0.0
     worst = 0.0
     met = 0
-    for i in range(n):
-        s = where[i]
+    for s in range(n):
         r = rad[s]
         m = _collect(s, pos[s, 0], pos[s, 1], pos[s, 2], r, 0.0, parts, grid, box, periodic,
                      bufs)
         _sort_by_id(ov_id, m, order)
-        part = 0.0
+        total = 0.0
         for q in range(m):
             v = order[q]
             rel = (ov_v[v, 4] - ov_v[v, 3]) / r
-            part += rel
+            total += rel
             if rel > worst:
                 worst = rel
-        total += part
+        part[ids[s]] = total
         met += m
+    total = 0.0
+    for i in range(n):
+        total += part[i]
     stats[0] = total
     stats[1] = worst
     stats[2] = met // 2
@@ -590,11 +932,62 @@ def _measure(parts, grid, box, periodic, bufs, stats):
 
 # -- the Appendix 1 'grow' step -----------------------------------------------------------------
 @njit(cache=True)
+def _grow_screen(parts, grid, box, periodic, bufs, max_contacts, wall_margin, use_lists,
+                 lists, flag):
+    """``flag[id]`` = 1 for the particles that 'grow' must look at, as the packing is now:
+    away from the walls, with at most ``max_contacts`` overlaps. In slot (spatial) order."""
+    pos, rad, ids = parts[0], parts[1], parts[2]
+    nbr_start, nbr_len, nbr, mode = lists[0], lists[1], lists[2], lists[4]
+    n = rad.shape[0]
+    for s in range(n):
+        flag[ids[s]] = 0
+        r = rad[s]
+        x = pos[s, 0]
+        y = pos[s, 1]
+        z = pos[s, 2]
+        if not periodic:
+            lim = wall_margin * r
+            if x < lim or y < lim or z < lim or x > box[0] - lim or y > box[1] - lim \
+                    or z > box[2] - lim:
+                continue
+        # The count of _grow, the same way.
+        if use_lists and mode[s] == LISTED:
+            contact = 0
+            a = nbr_start[s]
+            for q in range(a, a + nbr_len[s]):
+                c = nbr[q]
+                dx = _image(x - pos[c, 0], box[0], periodic)
+                dy = _image(y - pos[c, 1], box[1], periodic)
+                dz = _image(z - pos[c, 2], box[2], periodic)
+                if math.sqrt(dx * dx + dy * dy + dz * dz) < r + rad[c]:
+                    contact += 1
+        else:
+            contact = _collect(s, x, y, z, r, 0.0, parts, grid, box, periodic, bufs)
+        if contact <= max_contacts:
+            flag[ids[s]] = 1
+
+
+@njit(cache=True)
+def _flag_near(x, y, z, reach, grid, periodic, bufs, ids, flag):
+    """``flag[id]`` = 1 for every particle that may lie within ``reach + r_j`` of a point."""
+    cand = bufs[0]
+    nc = _gather(x, y, z, reach, grid, periodic, cand)
+    for q in range(nc):
+        flag[ids[cand[q]]] = 1
+
+
+@njit(cache=True)
 def _grow(start, order_ids, parts, grid, box, periodic, bufs, caps, search, divisor,
           max_contacts, wall_margin, clip_gaps, sorted_insert, out, half_skin, use_lists,
-          lists, mark_extra):
+          lists, mark_extra, flag):
     """Appendix 1 ``grow``: enlarge each particle with at most ``max_contacts`` overlaps by the
     sum of its four smallest gaps (capped by ``caps`` r) over ``divisor``, then relocate it.
+
+    ``flag`` (by id, from :func:`_grow_screen`) marks the particles to look at: a particle
+    that was near a wall or had more overlaps when the step began keeps them until a
+    particle near it grows and moves, which flags its neighbourhood. The others are passed
+    over without touching their data (most are; the few that grow are near few), with the
+    result of looking at them.
 
     ``out`` = (particles grown, status, id of a particle whose radius became non-positive).
     Returns the next position in ``order_ids`` (status OVERFLOW: rebuild and go on).
@@ -605,6 +998,8 @@ def _grow(start, order_ids, parts, grid, box, periodic, bufs, caps, search, divi
     lvl_rmax, level_of = grid[0], grid[7]
     n = order_ids.shape[0]
     for t in range(start, n):
+        if flag[order_ids[t]] == 0:
+            continue
         s = where[order_ids[t]]
         r = rad[s]
         x = pos[s, 0]
@@ -696,6 +1091,8 @@ def _grow(start, order_ids, parts, grid, box, periodic, bufs, caps, search, divi
                 sy += ov_v[v, 1] * g
                 sz += ov_v[v, 2] * g
                 moved += 1
+        # Who overlapped it before, or may overlap it now, must be looked at again.
+        _flag_near(x, y, z, r, grid, periodic, bufs, ids, flag)
         if moved > 0:
             x = _place(x + sx / moved, r_new, box[0], periodic)
             y = _place(y + sy / moved, r_new, box[1], periodic)
@@ -703,6 +1100,7 @@ def _grow(start, order_ids, parts, grid, box, periodic, bufs, caps, search, divi
             pos[s, 0] = x
             pos[s, 1] = y
             pos[s, 2] = z
+        _flag_near(x, y, z, r_new, grid, periodic, bufs, ids, flag)
         out[0] += 1
         if use_lists:  # a new radius: the lists that hold it were made for the old one
             # The budgets scale with the radii: reach as far as the largest radius now.
@@ -724,11 +1122,10 @@ def _contacts(parts, grid, box, periodic, bufs, gap, out):
     """``out[id]`` = neighbours of each particle with a gap below ``gap`` times its radius."""
     pos, rad, ids, where = parts
     n = where.shape[0]
-    for i in range(n):
-        s = where[i]
+    for s in range(n):  # in slot (spatial) order
         r = rad[s]
-        out[i] = _collect(s, pos[s, 0], pos[s, 1], pos[s, 2], r, gap * r, parts, grid, box,
-                          periodic, bufs)
+        out[ids[s]] = _collect(s, pos[s, 0], pos[s, 1], pos[s, 2], r, gap * r, parts, grid,
+                               box, periodic, bufs)
 
 
 @njit(cache=True)
@@ -797,6 +1194,21 @@ class CellGrid:
     #: before a particle moving in forces a rebuild.
     CELL_ROOM = 4
     CELL_ROOM_FRACTION = 0.5
+    #: Sweeps of at least this many particles run in the memory-friendly order where they
+    #: may (see :func:`_sweep_planned`); below, the data are near enough in the caches for
+    #: the plans not to pay.
+    SCHEDULE_MIN_N = 50_000
+    #: ... if no move of the last sweep was longer than a quarter of the list budget,
+    #: ... after re-listing the particles that drifted beyond this fraction of their budget
+    #: (beyond the smaller fraction when a new plan is made).
+    SCHEDULE_DRIFT = 0.75
+    SCHEDULE_PLAN_DRIFT = 0.4
+    #: From this many particles on, the cells are laid out along a Z-order curve (for the
+    #: planned sweeps), below in rows (a random-order sweep finds a particle's neighbours
+    #: in fewer runs of memory).
+    MORTON_MIN_N = 50_000
+    #: 'grow' marks the particles it can act on first from this many particles on.
+    GROW_SCREEN_MIN_N = 8000
 
     def __init__(self, centres, radii, box, *, periodic: bool,
                  max_levels: int = MAX_LEVELS, skin: float = 0.1) -> None:
@@ -821,6 +1233,15 @@ class CellGrid:
         self.calm = False  # whether the last sweep moved few particles beyond their budget
         self.list_builds = 0
         self.rebuilds = -1
+        self.schedule = True  # whether sweeps may run in the memory-friendly order
+        self.scheduled = 0  # sweeps run that way
+        self.aborted = 0  # sweeps that gave it up (a particle left its budget)
+        self.plans = 0  # plans made for them
+        self._plan_for = None  # the sweep order (particle indices) the plan is made for
+        self.long_moves = n  # the last sweep's moves beyond a quarter of the list budget
+        self._work = None
+        self._part = np.empty(n)  # per particle, by id (measure)
+        self._flag = np.empty(n, np.int8)  # per particle, by id (grow)
         self.rebuild()
 
     @property
@@ -844,7 +1265,7 @@ class CellGrid:
         """Rebuild levels and cells from the current centres and radii (drops the lists)."""
         perm, level, cell, members, counts, rmax, inv, cells, off = _build(
             self.pos, self.rad, self.box, self.max_levels, self.CELL_ROOM,
-            self.CELL_ROOM_FRACTION)
+            self.CELL_ROOM_FRACTION, self.n_particles >= self.MORTON_MIN_N)
         self.pos = np.ascontiguousarray(self.pos[perm])
         self.rad = self.pos[:, 3]
         self.ids = np.ascontiguousarray(self.ids[perm])
@@ -852,6 +1273,7 @@ class CellGrid:
         self._grid = (rmax, inv, cells, off, members, counts, cell, level)
         self.lists = False
         self.rebuilds += 1
+        self._plan_for = None
 
     def _build_lists(self) -> None:
         while True:
@@ -864,6 +1286,7 @@ class CellGrid:
                            old[4], old[5])
         self.lists = True
         self.list_builds += 1
+        self._plan_for = None
 
     @property
     def _mark_extra(self) -> float:
@@ -893,6 +1316,7 @@ class CellGrid:
         """Move the particles to ``centres`` (by particle index, same box) without a rebuild:
         small moves (a disturbance) keep the lists."""
         new = np.ascontiguousarray(np.asarray(centres, dtype=np.float64)[self.ids])
+        self._plan_for = None  # it may re-list particles
         if not _displace(new, self._parts, self._grid, self.box, self.periodic, self._bufs,
                          self.half_skin, self.lists, self._lists, self._mark_extra):
             self.pos[:, :3] = new
@@ -908,10 +1332,26 @@ class CellGrid:
                 self.lists = False
             if not self.lists and self.calm:
                 self._build_lists()
-        stats = np.zeros(4)
-        t = 0
         # In slots: the sweep reads its order in sequence, not through a random lookup.
         order_slots = self.where[order_ids]
+        stats = np.zeros(5)
+        if self._may_schedule(order_ids, order_slots):
+            status = _sweep_planned(self._parts, self._grid, self.box, self.periodic, stats,
+                                    self.half_skin, self._lists, self._work)
+            if status == ABORTED:
+                self.aborted += 1
+                stats[:] = 0.0
+                if not _recell(self.pos, self._grid):
+                    self.rebuild()
+                    order_slots = self.where[order_ids]
+            else:
+                self.scheduled += 1
+                if status == OVERFLOW:
+                    self.rebuild()
+                    self._build_lists()
+                return self._finish_sweep(stats)
+        self._plan_for = None  # the sweep may re-list particles: plan anew
+        t = 0
         while t < n:
             t, status = _sweep(t, order_slots, self._parts, self._grid, self.box,
                                self.periodic, self._bufs, stats, self.half_skin, self.lists,
@@ -922,14 +1362,53 @@ class CellGrid:
                 order_slots = self.where[order_ids]
                 if lists:  # the lists hold slots: make them anew in the new order
                     self._build_lists()
+        return self._finish_sweep(stats)
+
+    def _finish_sweep(self, stats) -> tuple[float, float, int]:
+        n = self.n_particles
         self.calm = stats[3] <= self.LIST_CALM_LIMIT * n
+        self.long_moves = int(stats[4])
         return float(stats[0]), float(stats[1]), int(stats[2])
+
+    def _may_schedule(self, order_ids, order_slots) -> bool:
+        """Whether the next sweep may run in the memory-friendly order of
+        :func:`_sweep_planned` (lists in use, every particle listed, the last sweep's moves
+        well inside the budgets), after re-listing the drifted particles and making the plan
+        where it is not made for this sweep order and these lists."""
+        if not (self.schedule and self.lists and self.n_particles >= self.SCHEDULE_MIN_N):
+            return False
+        if self.long_moves > 0:
+            return False
+        # A new plan re-lists the particles beyond SCHEDULE_PLAN_DRIFT of their budgets; the
+        # sweeps that reuse it only those beyond SCHEDULE_DRIFT (moves below a quarter of the
+        # budget take many sweeps to get there), so that a plan usually lasts its block.
+        drift = self.SCHEDULE_DRIFT if self._plan_for is order_ids else self.SCHEDULE_PLAN_DRIFT
+        if self.marked == 0 and _relist_drifted(
+                self._parts, self._grid, self.box, self.periodic, self._bufs, self.half_skin,
+                self._lists, self._mark_extra, drift * self.half_skin) > 0:
+            self._plan_for = None
+        if self.marked > 0:  # a re-listing did not fit: make the lists anew
+            self._build_lists()
+        if self._work is None:
+            n = self.n_particles
+            # rank, npred, stack, plan, done, summed overlaps by rank, centres before
+            self._work = (np.empty(n, np.int64), np.empty(n, np.int64), np.empty(n, np.int64),
+                          np.empty(n, np.int64), np.empty(n, np.int8), np.empty(n),
+                          np.empty((n, 3)))
+        if self._plan_for is not order_ids:
+            w = self._work
+            _plan_sweep(order_slots, self._lists[0], self._lists[1], self._lists[2], w[0],
+                        w[1], w[4], w[2], w[3])
+            self._plan_for = order_ids
+            self.plans += 1
+        return True
 
     def measure(self) -> tuple[float, float, int]:
         """(summed relative overlap over ordered pairs, maximum relative overlap,
         overlapping pairs) of the current state."""
         stats = np.zeros(3)
-        _measure(self._parts, self._grid, self.box, self.periodic, self._bufs, stats)
+        _measure(self._parts, self._grid, self.box, self.periodic, self._bufs, stats,
+                 self._part)
         return float(stats[0]), float(stats[1]), int(stats[2])
 
     def grow(self, order_ids, *, caps, search: float, divisor: float, max_contacts: int,
@@ -939,14 +1418,21 @@ class CellGrid:
         out = np.zeros(3, np.int64)
         out[2] = -1
         caps = np.ascontiguousarray(caps, dtype=np.float64)
+        self._plan_for = None  # it re-lists the particles it grows
         t = 0
         n = self.n_particles
+        if n >= self.GROW_SCREEN_MIN_N:  # below, the data are in the caches anyway
+            _grow_screen(self._parts, self._grid, self.box, self.periodic, self._bufs,
+                         int(max_contacts), float(wall_margin), self.lists, self._lists,
+                         self._flag)
+        else:
+            self._flag[:] = 1
         while t < n:
             out[1] = OK
             t = _grow(t, order_ids, self._parts, self._grid, self.box, self.periodic,
                       self._bufs, caps, float(search), float(divisor), int(max_contacts),
                       float(wall_margin), bool(clip_gaps), bool(sorted_insert), out,
-                      self.half_skin, self.lists, self._lists, self._mark_extra)
+                      self.half_skin, self.lists, self._lists, self._mark_extra, self._flag)
             if out[1] == NONPOSITIVE:
                 return int(out[0]), int(out[2])
             if out[1] == OVERFLOW:

@@ -36,7 +36,12 @@ from solderpaste.core.relaxation import (
     PackingState,
     RelaxationHistory,
 )
-from solderpaste.packing.relocation import RelocationAlgorithm, expansion_shrink, grow_error
+from solderpaste.packing.relocation import (
+    RelocationAlgorithm,
+    expansion_shrink,
+    grow_error,
+    scales_centres,
+)
 
 __all__ = ["neighbours", "overlap_measure", "relax_reference"]
 
@@ -215,7 +220,7 @@ def relax_reference(algorithm: RelocationAlgorithm, state: PackingState, rng, *,
         if mean <= tolerance:
             return True
         shrink = expansion_shrink(mean, p)
-        if periodic or p["expansion"] == "scale":
+        if scales_centres(p, n, periodic):
             x, box = x / shrink, box / shrink
         else:
             new_box = box / shrink

@@ -33,7 +33,8 @@ with the schedule and constants of its program (Appendix 1), step by step:
            1 - e^{0.93}/5 & e \\le 0.025 \\end{cases}
 
    and the particles are re-centred in it (walls; a periodic box is scaled with its
-   particles, and so is a walled one with ``expansion = "scale"``).
+   particles, and so is a walled one with ``expansion = "scale"``, or with the default
+   ``"auto"`` above ``expansion_scale_above`` particles).
 6. **Grow** — Appendix 1's *grow*, not described in the text: from round 3 on, at the sixth
    sweep of every block but the first, each particle away from the walls with fewer than two
    overlapping neighbours grows by the sum of its four smallest gaps (each at most 0.1, 0.2,
@@ -73,12 +74,14 @@ Where Appendix 1 as printed is ambiguous or would fail, the choice made here is 
 - the printed program disturbs twice after a failed check (once in the branch, once at the end
   of the loop): ``vibrations_per_round = 2``;
 - the expansion: the printed ``check`` keeps every particle where it is and re-centres the
-  packing in the larger box (``expansion = "recentre"``, default), so the new room opens at
-  the walls and the relocation carries it inwards sweep by sweep. At the thesis' 3000
-  particles (14 diameters across) this works and gives its values; in a walled box of 10^5
-  particles the room stays at the walls while the core stays compressed, the box keeps
-  growing and the packing ends loose (0.50) and unrelaxed. ``expansion = "scale"`` scales the
-  centres with the box, as a periodic box does; use it for large walled packings;
+  packing in the larger box (``expansion = "recentre"``), so the new room opens at the walls
+  and the relocation carries it inwards sweep by sweep. At the thesis' 3000 particles (14
+  diameters across) this works and gives its values, and at 2x10^4 (27 across) it still
+  relaxes; in a walled box of 10^5 particles the room stays at the walls while the core stays
+  compressed, the box keeps growing and the packing ends loose (0.50) and unrelaxed.
+  ``expansion = "scale"`` scales the centres with the box, as a periodic box does. The
+  default ``"auto"`` re-centres (the thesis) up to ``expansion_scale_above`` particles
+  (30 000) and scales beyond;
 - the printed program disturbs the packing after the failed check of its last round too, and
   then returns it; here the last round ends with its check, so that a packing that did not
   reach the tolerance in ``max_rounds`` is returned relaxed, not freshly disturbed.
@@ -119,7 +122,7 @@ from solderpaste.core.relaxation import (
     RelaxationAlgorithm,
 )
 
-__all__ = ["RelocationAlgorithm", "expansion_shrink", "grow_error"]
+__all__ = ["RelocationAlgorithm", "expansion_shrink", "grow_error", "scales_centres"]
 
 
 def expansion_shrink(mean_overlap: float, params: dict) -> float:
@@ -134,6 +137,15 @@ def expansion_shrink(mean_overlap: float, params: dict) -> float:
     else:
         s = 1.0 - e ** params["expansion_low_exponent"] / params["expansion_low_divisor"]
     return max(s, 1.0 / params["max_expansion"])
+
+
+def scales_centres(params: dict, n_particles: int, periodic: bool) -> bool:
+    """Whether an expansion scales the centres with the box (a periodic box always does; a
+    walled one by the parameter ``expansion``, see the module notes) rather than re-centring
+    them in it (Appendix 1)."""
+    if periodic or params["expansion"] == "scale":
+        return True
+    return params["expansion"] == "auto" and n_particles > params["expansion_scale_above"]
 
 
 def grow_error(owner: str, particle: int, radius: float) -> ParameterError:
@@ -185,9 +197,13 @@ class RelocationAlgorithm(RelaxationAlgorithm):
     max_expansion : float
         A guard beyond Appendix 1: the box grows by at most this factor per check (the printed
         formula gives ``s <= 0`` above ``e = 5``, which only very wide powders reach).
-    expansion : {"recentre", "scale"}
+    expansion : {"auto", "recentre", "scale"}
         How a walled box grows (see the module notes): Appendix 1 re-centres the particles,
-        ``"scale"`` scales their centres with the box.
+        ``"scale"`` scales their centres with the box; ``"auto"`` re-centres up to
+        ``expansion_scale_above`` particles and scales beyond.
+    expansion_scale_above : int
+        With ``expansion = "auto"``, walled packings of more particles scale (30 000: the
+        thesis' re-centring relaxes 2x10^4 particles, not 10^5).
     grow : bool
         Whether to apply the 'grow' step.
     grow_first_round : int
@@ -259,10 +275,14 @@ class RelocationAlgorithm(RelaxationAlgorithm):
            "(Appendix 1: 5)", low=0.0, low_inclusive=False),
         _p("max_expansion", 1.5, "guard beyond Appendix 1: the largest growth of the box "
            "per check", low=1.0, low_inclusive=False),
-        Parameter("expansion", "recentre", "", "how a walled box grows: 'recentre' (Appendix "
-                  "1: the particles keep their places, re-centred in the larger box) or "
-                  "'scale' (their centres scale with the box, as a periodic box does)",
-                  kind="str", choices=("recentre", "scale")),
+        Parameter("expansion", "auto", "", "how a walled box grows: 'recentre' (Appendix "
+                  "1: the particles keep their places, re-centred in the larger box), "
+                  "'scale' (their centres scale with the box, as a periodic box does) or "
+                  "'auto' (recentre up to expansion_scale_above particles, scale beyond)",
+                  kind="str", choices=("auto", "recentre", "scale")),
+        _p("expansion_scale_above", 30_000, "with expansion = 'auto', walled packings of "
+           "more particles scale their centres with the box (the re-centring of Appendix 1 "
+           "leaves 10^5 unrelaxed)", kind="int", low=1),
         Parameter("grow", True, "", "whether to apply Appendix 1's 'grow' step", kind="bool"),
         _p("grow_first_round", 3, "'grow' acts from this round on (Appendix 1: i > 2)",
            kind="int", low=0),
@@ -343,7 +363,7 @@ class RelocationAlgorithm(RelaxationAlgorithm):
             shrink = expansion_shrink(mean, p)
             x = grid.centres()
             box = grid.box
-            if state.periodic or p["expansion"] == "scale":
+            if scales_centres(p, n, state.periodic):
                 grid.set_centres(x / shrink, box / shrink)
             else:
                 new_box = box / shrink
