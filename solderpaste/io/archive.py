@@ -209,11 +209,35 @@ def save(ds, path: str | os.PathLike, *, group: str | None = None,
 
 
 def _save_locked(ds, path: Path, group: str | None) -> str:
-    netCDF4 = _netcdf4()
+    def write(tmp: Path, name: str, new_file: bool) -> None:
+        if new_file:
+            _new_archive(tmp).close()
+        ds.to_netcdf(tmp, mode="a", group=name, engine="netcdf4", encoding=_encoding(ds))
+
+    return _add_group_locked(path, group, str(ds.attrs.get("solderpaste_study", "study")), write)
+
+
+def _new_archive(tmp: Path):
+    """A new, empty archive at ``tmp`` (open netCDF4 Dataset) with the global attributes."""
+    nc = _netcdf4().Dataset(tmp, "w", format="NETCDF4")
+    nc.setncatts({
+        "Conventions": "CF-1.11",
+        "title": "solderpaste archive",
+        "source": _source(),
+        "history": f"{_now()} created by {_source()}",
+        _VERSION_ATTR: ARCHIVE_VERSION,
+    })
+    return nc
+
+
+def _add_group_locked(path: Path, group: str | None, study: str, write) -> str:
+    """Add a group to the archive, the writer lock held: check the name, copy the archive to a
+    temporary file (or start a new one), ``write(tmp, group, new_file)`` the group there, flush
+    it to disk and rename it over the archive. On any failure the archive is unchanged."""
     exists = path.exists()
     existing = [s.group for s in list_studies(path)] if exists else []
     if group is None:
-        group = _new_group_name(existing, str(ds.attrs.get("solderpaste_study", "study")))
+        group = _new_group_name(existing, study)
     elif not _GROUP.match(group):
         raise ArchiveError(f"group name {group!r} is not allowed; use letters, digits, '_', '-' "
                            "or '.', starting with a letter (at most 100 characters).")
@@ -224,17 +248,7 @@ def _save_locked(ds, path: Path, group: str | None) -> str:
     try:
         if exists:
             shutil.copy2(path, tmp)
-        else:
-            nc = netCDF4.Dataset(tmp, "w", format="NETCDF4")
-            nc.setncatts({
-                "Conventions": "CF-1.11",
-                "title": "solderpaste archive",
-                "source": _source(),
-                "history": f"{_now()} created by {_source()}",
-                _VERSION_ATTR: ARCHIVE_VERSION,
-            })
-            nc.close()
-        ds.to_netcdf(tmp, mode="a", group=group, engine="netcdf4", encoding=_encoding(ds))
+        write(tmp, group, not exists)
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
         os.replace(tmp, path)
@@ -286,46 +300,16 @@ def add_group_from(source: str | os.PathLike, path: str | os.PathLike, *,
 
 def _add_group_from_locked(source: Path, path: Path, group: str | None, study: str) -> str:
     netCDF4 = _netcdf4()
-    exists = path.exists()
-    existing = [s.group for s in list_studies(path)] if exists else []
-    if group is None:
-        group = _new_group_name(existing, study)
-    elif not _GROUP.match(group):
-        raise ArchiveError(f"group name {group!r} is not allowed; use letters, digits, '_', '-' "
-                           "or '.', starting with a letter (at most 100 characters).")
-    if group in existing:
-        raise ArchiveError(f"{str(path)!r} already holds a group {group!r}; choose another "
-                           "name with --group, or leave it out to number it.")
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        if exists:
-            shutil.copy2(path, tmp)
-            dst = netCDF4.Dataset(tmp, "a")
-        else:
-            dst = netCDF4.Dataset(tmp, "w", format="NETCDF4")
-            dst.setncatts({
-                "Conventions": "CF-1.11",
-                "title": "solderpaste archive",
-                "source": _source(),
-                "history": f"{_now()} created by {_source()}",
-                _VERSION_ATTR: ARCHIVE_VERSION,
-            })
+
+    def write(tmp: Path, name: str, new_file: bool) -> None:
+        dst = _new_archive(tmp) if new_file else netCDF4.Dataset(tmp, "a")
         try:
             with netCDF4.Dataset(source, "r") as src:
-                _copy_group(src, dst.createGroup(group))
+                _copy_group(src, dst.createGroup(name))
         finally:
             dst.close()
-        with open(tmp, "rb+") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException as exc:
-        tmp.unlink(missing_ok=True)
-        if isinstance(exc, (OSError, ValueError, TypeError, RuntimeError)) and \
-                not isinstance(exc, ArchiveError):
-            raise ArchiveError(f"could not add group {group!r} to {str(path)!r}: {exc}; the "
-                               "archive is unchanged.") from exc
-        raise
-    return group
+
+    return _add_group_locked(path, group, study, write)
 
 
 def _slabs(shape: tuple[int, ...], itemsize: int, chunking) -> list[tuple[Any, ...]]:
