@@ -498,6 +498,44 @@ def _cell_sums(s, x, y, z, r, worst, parts, grid, box, periodic, bufs):
     return sx, sy, sz, srel, worst, m, moved
 
 
+@njit(cache=True, inline="always")
+def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, box1, box2,
+               periodic):
+    """The sums of :func:`_cell_sums` over the neighbour list of slot ``s``: the list is in
+    increasing id, so the sums are taken as it comes, as the plain reading does. Shared by
+    the sweep in the sweep order and the planned sweep (inlined into both)."""
+    sx = 0.0
+    sy = 0.0
+    sz = 0.0
+    srel = 0.0
+    met = 0
+    moved = 0
+    a = nbr_start[s]
+    for q in range(a, a + nbr_len[s]):
+        c = nbr[q]
+        dx = _image(x - pos[c, 0], box0, periodic)
+        dy = _image(y - pos[c, 1], box1, periodic)
+        dz = _image(z - pos[c, 2], box2, periodic)
+        d2 = dx * dx + dy * dy + dz * dz
+        rr = r + rad[c]
+        if d2 >= rr * rr * _REJECT:
+            continue
+        d = math.sqrt(d2)
+        if d < rr:
+            met += 1
+            rel = (rr - d) / r
+            srel += rel
+            if rel > worst:
+                worst = rel
+            if d > 0.0:  # coincident centres give no direction to move in (Appendix 1)
+                g = (rr - d) / d
+                sx += dx * g
+                sy += dy * g
+                sz += dz * g
+                moved += 1
+    return sx, sy, sz, srel, worst, met, moved
+
+
 # -- the relocation sweep (5.19), (5.20) ---------------------------------------------------------
 @njit(cache=True)
 def _sweep(start, order_slots, parts, grid, box, periodic, bufs, stats, half_skin, use_lists,
@@ -544,36 +582,11 @@ def _sweep_body(start, order_slots, parts, grid, box, periodic, bufs, stats, hal
         y = pos[s, 1]
         z = pos[s, 2]
         r = rad[s]
-        sx = 0.0
-        sy = 0.0
-        sz = 0.0
-        srel = 0.0
-        moved = 0
         if use_lists and mode[s] == LISTED:
-            # The list is in increasing id: sum as it comes, as the plain reading does.
-            a = nbr_start[s]
-            for q in range(a, a + nbr_len[s]):
-                c = nbr[q]
-                dx = _image(x - pos[c, 0], box0, periodic)
-                dy = _image(y - pos[c, 1], box1, periodic)
-                dz = _image(z - pos[c, 2], box2, periodic)
-                d2 = dx * dx + dy * dy + dz * dz
-                rr = r + rad[c]
-                if d2 >= rr * rr * _REJECT:
-                    continue
-                d = math.sqrt(d2)
-                if d < rr:
-                    met += 1
-                    rel = (rr - d) / r
-                    srel += rel
-                    if rel > worst:
-                        worst = rel
-                    if d > 0.0:
-                        g = (rr - d) / d
-                        sx += dx * g
-                        sy += dy * g
-                        sz += dz * g
-                        moved += 1
+            sx, sy, sz, srel, worst, m, moved = _list_sums(s, x, y, z, r, worst, pos, rad,
+                                                           nbr_start, nbr_len, nbr, box0,
+                                                           box1, box2, periodic)
+            met += m
         else:
             sx, sy, sz, srel, worst, m, moved = _cell_sums(s, x, y, z, r, worst, parts, grid,
                                                            box, periodic, bufs)
@@ -777,34 +790,10 @@ def _sweep_planned_body(parts, grid, box, periodic, stats, half_skin, lists, wor
         y = pos[s, 1]
         z = pos[s, 2]
         r = rad[s]
-        sx = 0.0
-        sy = 0.0
-        sz = 0.0
-        srel = 0.0
-        moved = 0
-        a = nbr_start[s]
-        for q in range(a, a + nbr_len[s]):
-            c = nbr[q]
-            dx = _image(x - pos[c, 0], box0, periodic)
-            dy = _image(y - pos[c, 1], box1, periodic)
-            dz = _image(z - pos[c, 2], box2, periodic)
-            d2 = dx * dx + dy * dy + dz * dz
-            rr = r + rad[c]
-            if d2 >= rr * rr * _REJECT:
-                continue
-            d = math.sqrt(d2)
-            if d < rr:
-                met += 1
-                rel = (rr - d) / r
-                srel += rel
-                if rel > worst:
-                    worst = rel
-                if d > 0.0:
-                    g = (rr - d) / d
-                    sx += dx * g
-                    sy += dy * g
-                    sz += dz * g
-                    moved += 1
+        sx, sy, sz, srel, worst, m, moved = _list_sums(s, x, y, z, r, worst, pos, rad,
+                                                       nbr_start, nbr_len, nbr, box0, box1,
+                                                       box2, periodic)
+        met += m
         srel_t[rank[s]] = srel
         if moved > 0:
             x = x + sx / moved
