@@ -63,22 +63,22 @@ for k, name in ((a_line, "a"), (b_line, "b")):
 # count follows from :math:`w`.
 thesis = {100.0: (1, 3), 150.0: (3, 5)}  # 3.2.4, Figure 3.13: (line a, line b)
 rows, fewest, most = [], {}, {}
-for k, amp in enumerate(ds["frequency"].values):
+for k, freq in enumerate(ds["frequency"].values):
     c = crossings.isel(frequency=k).values
-    fewest[amp], most[amp] = int(c.min()), modal(c)
+    fewest[freq], most[freq] = int(c.min()), modal(c)
     shares = ", ".join(f"{n}: {np.mean(c == n):.0%}" for n in np.unique(c))
-    print(f"f = {amp:g} Hz: crossings per line {shares}")
-    ta, tb = thesis[float(amp)]
-    why = ("" if fewest[amp] == ta else
+    print(f"f = {freq:g} Hz: crossings per line {shares}")
+    ta, tb = thesis[float(freq)]
+    why = ("" if fewest[freq] == ta else
            "no position is crossed only once at 100 Hz, not even at the start of the stroke: "
            "the first trough is at -3.4 um, so every position is passed forward, backward and "
            "forward again (exactly w = 1.03 backward strokes per position). 0.15 mm sits "
            "exactly on the n = 1 border of (3.24), A omega/(V0 pi) = 1.5; the thesis' line a "
            "is a sketch")
-    rows += [Comparison(f"crossings of line a (fewest), f = {amp:g} Hz", thesis=ta,
-                        ours=fewest[amp], rtol=0.0, source="Figure 3.13", why=why),
-             Comparison(f"crossings of line b (most common), f = {amp:g} Hz", thesis=tb,
-                        ours=most[amp], rtol=0.0, source="Figure 3.13")]
+    rows += [Comparison(f"crossings of line a (fewest), f = {freq:g} Hz", thesis=ta,
+                        ours=fewest[freq], rtol=0.0, source="Figure 3.13", why=why),
+             Comparison(f"crossings of line b (most common), f = {freq:g} Hz", thesis=tb,
+                        ours=most[freq], rtol=0.0, source="Figure 3.13")]
 lo, hi = ds["frequency"].values
 rows += [Comparison("more crossings of a from 100 to 150 Hz", thesis=2,
                     ours=fewest[hi] - fewest[lo], rtol=0.0, source="Figure 3.13",
