@@ -5,6 +5,7 @@ Run on demand (not a test)::
     python benchmarks/bench_packing.py speed        # 3 000, 2x10^4, 10^5 equal spheres to 1e-4
     python benchmarks/bench_packing.py scaling      # cost per sweep against N, 10^4 ... 10^6
     python benchmarks/bench_packing.py reference    # speed-up against the O(N^2) reading
+    python benchmarks/bench_packing.py threads      # one thread against two, 2x10^4 and 10^5
     python benchmarks/bench_packing.py wide         # log-normal, sigma(ln r) = 1
     python benchmarks/bench_packing.py reproduce    # the thesis' values, >= 10 seeds
     python benchmarks/bench_packing.py all
@@ -101,7 +102,11 @@ def speed(args) -> None:
         for seed in range(repeats):
             elapsed, final, hist = relax_equal(n, seed)
             times.append(elapsed)
-        print(f"N = {n:>7d}: {min(times):8.2f} s (best of {repeats}; target {target:g} s), "
+        from solderpaste.packing._kernels import sweep_threads
+
+        parts = 2 if n >= CellGrid.THREAD_MIN_N and sweep_threads() >= 2 else 1
+        print(f"N = {n:>7d}: {min(times):8.2f} s (best of {repeats}; target {target:g} s; "
+              f"planned sweeps in {parts} thread{'s' if parts > 1 else ''}), "
               f"{hist.sweeps} sweeps, {min(times) / hist.sweeps / n * 1e9:6.1f} ns per "
               f"particle-sweep, density {final.packing_density:.4f}, converged "
               f"{hist.converged}, final mean overlap {hist.final_mean_overlap:.2e}, peak "
@@ -138,6 +143,40 @@ def scaling(args) -> None:
         k_early = np.polyfit(np.log(ns), np.log(early), 1)[0]
         print(f"cost per sweep ~ N^k: k = {k_late:.3f} (late sweeps), {k_early:.3f} (first "
               f"sweeps), over N = {ns[0]} ... {ns[-1]} (target k <= 1.1)")
+
+
+def threads(args) -> None:
+    print("== threads: the planned sweeps in one thread and in two (SOLDERPASTE_THREADS), "
+          "wall time, same run ==")
+    import os
+
+    from solderpaste.packing._kernels import sweep_threads
+
+    before = os.environ.get("SOLDERPASTE_THREADS")
+    os.environ.pop("SOLDERPASTE_THREADS", None)
+    if sweep_threads() < 2:
+        print("this process may run on one processor only: nothing to compare")
+        return
+    try:
+        for n in (20_000, 100_000):
+            if n > args.max_n:
+                continue
+            times, centres = {}, {}
+            for threads in (1, 2, 1, 2) if n <= 20_000 else (1, 2):
+                os.environ["SOLDERPASTE_THREADS"] = str(threads)
+                elapsed, final, hist = relax_equal(n, 0)
+                times.setdefault(threads, []).append(elapsed)
+                centres[threads] = final.centres
+            t1, t2 = min(times[1]), min(times[2])
+            print(f"N = {n:>7d}: one thread {t1:7.2f} s, two {t2:7.2f} s: {t1 / t2:.2f}x "
+                  f"(best of {len(times[1])}); identical packings: "
+                  f"{np.array_equal(centres[1], centres[2])}")
+            sys.stdout.flush()
+    finally:
+        if before is None:
+            os.environ.pop("SOLDERPASTE_THREADS", None)
+        else:
+            os.environ["SOLDERPASTE_THREADS"] = before
 
 
 def reference(args) -> None:
@@ -234,7 +273,8 @@ def reproduce(args) -> None:
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("what", nargs="?", default="all",
-                        choices=("speed", "scaling", "reference", "wide", "reproduce", "all"))
+                        choices=("speed", "scaling", "reference", "threads", "wide",
+                                 "reproduce", "all"))
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--max-n", type=int, default=1_000_000)
     parser.add_argument("--boundary", default="both", choices=("walls", "periodic", "both"))
@@ -242,7 +282,7 @@ def main(argv=None) -> None:
     start = time.perf_counter()
     warm_up()
     print(f"JIT warm-up {time.perf_counter() - start:.1f} s")
-    for name in ("speed", "scaling", "reference", "wide", "reproduce"):
+    for name in ("speed", "scaling", "reference", "threads", "wide", "reproduce"):
         if args.what in (name, "all"):
             globals()[name](args)
     print(f"total {time.perf_counter() - start:.0f} s, peak memory {peak_memory_mib():.0f} MiB")

@@ -54,21 +54,25 @@ def test_numba_and_plain_readings_give_the_same_packing(boundary, powder):
     assert h_fast.final_mean_overlap == pytest.approx(h_plain.final_mean_overlap, rel=1e-12)
 
 
+@pytest.mark.parametrize("threads", [1, 2])
 @pytest.mark.parametrize("boundary", ["walls", "periodic"])
-def test_the_readings_agree_when_the_sweeps_run_in_the_memory_friendly_order(boundary,
+def test_the_readings_agree_when_the_sweeps_run_in_the_memory_friendly_order(boundary, threads,
                                                                             monkeypatch):
-    # Large packings sweep in a planned order, each particle once its earlier neighbours are
-    # done, and 'grow' screens the particles first (50 000 and 8000 particles and up); forced
-    # here at 200, the packing is the plain reading's.
-    scheduled = []
+    # Large packings sweep along a plan, each particle once its earlier neighbours are done
+    # (from 50 000 particles, or in two threads sharing the box from 10 000), and 'grow'
+    # screens the particles first (8000 and up); forced here at 200, the packing is the
+    # plain reading's, whichever thread ran which particle when.
+    planned = []
     may = CellGrid._may_schedule
 
     def counting(self, *args):
         ok = may(self, *args)
-        scheduled.append(ok)
+        planned.append(ok and self._plan_parts == threads and 0 < self._n0 <= 200)
         return ok
 
+    monkeypatch.setenv("SOLDERPASTE_THREADS", str(threads))
     monkeypatch.setattr(CellGrid, "SCHEDULE_MIN_N", 0)
+    monkeypatch.setattr(CellGrid, "THREAD_MIN_N", 0)
     monkeypatch.setattr(CellGrid, "MORTON_MIN_N", 0)
     monkeypatch.setattr(CellGrid, "GROW_SCREEN_MIN_N", 0)
     monkeypatch.setattr(CellGrid, "_may_schedule", counting)
@@ -77,11 +81,86 @@ def test_the_readings_agree_when_the_sweeps_run_in_the_memory_friendly_order(bou
     state = generate_collective(radii, rng, boundary=boundary, initial_density=0.7)
     (fast, h_fast), (plain, h_plain) = both_readings(RelocationAlgorithm(**SHORT), state, 9,
                                                      tolerance=1e-3)
-    assert sum(scheduled) > 20
+    assert sum(planned) > 20
     assert h_fast.counters == h_plain.counters and h_fast.counters["grown"] > 0
     np.testing.assert_allclose(fast.centres, plain.centres, rtol=0, atol=1e-12)
     np.testing.assert_allclose(fast.radii, plain.radii, rtol=1e-14)
     np.testing.assert_array_equal(h_fast.overlap_count, h_plain.overlap_count)
+
+
+def test_two_threads_give_the_packing_of_one_to_the_bit(monkeypatch):
+    # 2000 particles in a periodic box (the halves meet on two seams), relaxed until the
+    # sweeps run along plans: the same packing, bit for bit, in one thread and in two (and
+    # the two really shared the plans).
+    monkeypatch.setattr(CellGrid, "THREAD_MIN_N", 0)
+    monkeypatch.setattr(CellGrid, "SCHEDULE_MIN_N", 0)
+    monkeypatch.setenv("SOLDERPASTE_THREADS", "1")
+    rng = np.random.default_rng(12)
+    state = generate_collective(np.abs(rng.normal(1.0, 0.1, 2000)), rng, boundary="periodic")
+    start, _ = RelocationAlgorithm(first_pass_blocks=3, blocks_per_round=3,
+                                   settle_rounds=0).relax(state, rng, tolerance=1e-3)
+    grids = []
+    init = CellGrid.__init__
+
+    def keeping(self, *args, **kw):
+        init(self, *args, **kw)
+        grids.append(self)
+
+    monkeypatch.setattr(CellGrid, "__init__", keeping)
+    algorithm = RelocationAlgorithm(first_pass_blocks=3, blocks_per_round=3, max_rounds=2,
+                                    settle_rounds=1, settle_blocks=3)
+    results = {}
+    for threads in (1, 2):
+        monkeypatch.setenv("SOLDERPASTE_THREADS", str(threads))
+        results[threads] = algorithm.relax(start, np.random.default_rng(4), tolerance=1e-4)
+        grid = grids[-1]
+        assert grid.scheduled > 50 and grid._plan_parts == threads
+        assert grid._n0 == (2000 if threads == 1 else 1000)
+    assert np.array_equal(results[1][0].centres, results[2][0].centres)
+    assert np.array_equal(results[1][1].mean_overlap, results[2][1].mean_overlap)
+
+
+def test_the_neighbour_lists_stay_symmetric_through_relisting():
+    # The plans rest on it: j in the list of i if and only if i in the list of j, after the
+    # disturbances and the re-listings of a relaxation's first rounds.
+    from solderpaste.packing._kernels import LISTED
+
+    rng = np.random.default_rng(5)
+    state = generate_collective(np.abs(rng.normal(1.0, 0.2, 400)) + 0.1, rng)
+    final, _ = RelocationAlgorithm(**SHORT).relax(state, rng, tolerance=1e-3)
+    grid = CellGrid(final.centres, final.radii, final.box, periodic=False)
+    for round_ in range(6):
+        grid.sweep(np.argsort(rng.random(grid.n_particles)))
+        if round_ % 2:
+            grid.displace(grid.centres() + rng.normal(0.0, 0.03, (grid.n_particles, 3)))
+    assert grid.lists
+    start, length, nbr, _, mode, _ = grid._lists
+    listed = {s for s in range(grid.n_particles) if mode[s] == LISTED}
+    pairs = {(s, int(c)) for s in listed for c in nbr[start[s]:start[s] + length[s]]}
+    assert len(pairs) > 1000
+    assert all((c, s) in pairs for s, c in pairs if c in listed)
+
+
+@pytest.mark.parametrize("value, expected", [("1", 1), ("2", 2), (" 3 ", 3), ("0", 1),
+                                             ("many", 1)])
+def test_the_sweep_threads_follow_solderpaste_threads(value, expected, monkeypatch):
+    from solderpaste.packing._kernels import sweep_threads
+
+    monkeypatch.setenv("SOLDERPASTE_THREADS", value)
+    assert sweep_threads() == expected
+    monkeypatch.delenv("SOLDERPASTE_THREADS")
+    assert 1 <= sweep_threads() <= 2
+
+
+def test_pool_workers_sweep_in_one_thread_each(monkeypatch):
+    from solderpaste.studies.sweep import _one_thread_each
+
+    monkeypatch.delenv("SOLDERPASTE_THREADS", raising=False)
+    _one_thread_each()
+    import os
+
+    assert os.environ["SOLDERPASTE_THREADS"] == "1"
+    monkeypatch.delenv("SOLDERPASTE_THREADS")
 
 
 def test_the_readings_agree_when_the_walled_box_scales_its_particles():
@@ -275,6 +354,14 @@ def test_a_box_too_small_for_the_largest_particle_is_refused():
         generate_collective(np.ones(20), np.random.default_rng(0), boundary="periodic")
     with pytest.raises(ParameterError, match="box_shape"):
         generate_collective(np.ones(500), np.random.default_rng(0), box_shape=(1, 1, 0.01))
+
+
+@pytest.mark.parametrize("box", [[1.0, 0.5, 5e-324], [1.0, 1.0, 5e-324], [1e-110] * 3])
+def test_a_box_whose_packing_density_would_be_infinite_is_refused(box):
+    # Found by the method fuzzing: a subnormal side made the volume 0 (a division by zero)
+    # or so small that the density overflowed.
+    with pytest.raises(ParameterError, match=r"box = .* packing density would be infinite"):
+        PackingState([1.0, 1.0, 1.0], np.zeros((3, 3)), box)
 
 
 def test_a_state_whose_box_cannot_hold_a_particle_is_refused_by_relax():

@@ -190,6 +190,13 @@ class PackingState:
         self.centres = np.ascontiguousarray(c)
         self.box = _as_box(self.box)
         self.boundary = _check_boundary(self.boundary)
+        volume = self.box_volume
+        if not (volume > 0.0 and math.isfinite(self.solid_volume / volume)):
+            raise ParameterError(
+                f"packing state: box = {self.box.tolist()} m (volume {volume!r} m3) is not "
+                f"allowed for these radii (particle volume {self.solid_volume!r} m3): the "
+                "packing density would be infinite. Give every length in metres, the box "
+                "large enough to hold the particles.")
 
     @property
     def n_particles(self) -> int:

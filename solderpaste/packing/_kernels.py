@@ -37,22 +37,30 @@ neighbours' lists, which have some spare room. Where that fails (a list is full)
 the lists are rebuilt. Which way a particle finds its neighbours changes nothing in the result:
 both ways find exactly the particles it overlaps, and sum them in increasing id.
 
-The sweep order and memory
---------------------------
+The sweep order, memory and two threads
+---------------------------------------
 The thesis sweeps the particles in a random order (5.3.2 A), and so does every sweep here:
 the result is that of the random order. Executed in that order, though, each particle is a
 jump to another place in memory, and above about 10^4 particles the sweep waits on memory
-more than it computes. A large packing (:attr:`CellGrid.SCHEDULE_MIN_N`) whose lists are in
-use and whose moves are small therefore runs each sweep in a *planned* order
-(:func:`_plan_sweep`, :func:`_sweep_planned`): a particle reads only the particles of its
-list, so it may run as soon as those of them that come before it in the random order have
-run and before those that come after it, wherever the others are; the plan takes the
-particles in slot (spatial) order under that rule. Every particle then reads exactly the
-centres it reads in the random order, and the packing is the same to the last bit. The plan
-is made once for a sweep order and reused while the lists stay as they are (the ten sweeps of
-a block share their order); a particle about to leave its list budget, which could make its
-list miss a neighbour, makes the sweep give up, put the centres back and run in the random
-order.
+more than it computes. A large packing whose lists are in use and whose moves are small
+therefore runs each sweep along a *plan* (:func:`_plan_parts`, :func:`_sweep_part`): a
+particle reads only the particles of its list (the lists are kept symmetric), so it may run
+as soon as those of them that come before it in the random order have run and before those
+that come after it, wherever the others are; the plan takes the particles in slot (spatial)
+order under that rule. Every particle then reads exactly the centres it reads in the random
+order, and the packing is the same to the last bit. The plan is made once for a sweep order
+and reused while the lists stay as they are (the ten sweeps of a block share their order); a
+particle about to leave its list budget, which could make its list miss a neighbour, makes
+the sweep give up, put the centres back and run in the random order.
+
+From :attr:`CellGrid.THREAD_MIN_N` particles on, where two processors are free
+(:func:`sweep_threads`, ``SOLDERPASTE_THREADS``), the plan has two parts, the two halves of
+the box across its longest side, planned side by side, and two threads run them at once. A
+particle with a predecessor in the other half waits until that one is done (a flag per
+particle, written with release and read with acquire ordering); the plan's order of all the
+particles is itself a valid sweep order, so the two never wait for each other at once. The
+centres each particle reads are still exactly those of the random order: the packing does not
+depend on the number of threads, nor on how the threads are scheduled.
 
 The 'grow' step, in the random order too, first marks in slot order the few particles it
 can act on (away from the walls, with at most ``max_contacts`` overlaps); a particle that
@@ -72,11 +80,32 @@ rounding in any case).
 from __future__ import annotations
 
 import math
+import os
+import time
+import weakref
 
 import numpy as np
 from numba import njit
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
-__all__ = ["CellGrid", "MAX_LEVELS"]
+__all__ = ["CellGrid", "MAX_LEVELS", "sweep_threads"]
+
+
+def sweep_threads() -> int:
+    """Threads a large packing's planned sweeps may use: ``SOLDERPASTE_THREADS`` where set
+    (1 turns the second thread off; the packing is the same to the bit either way), else
+    the processors this process may run on, at most 2."""
+    value = os.environ.get("SOLDERPASTE_THREADS", "").strip()
+    if value:
+        try:
+            return max(1, int(value))
+        except ValueError:
+            return 1
+    try:
+        return min(2, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on every platform
+        return min(2, os.cpu_count() or 1)
 
 #: The most radius levels of a cell list (radius ratio 2 per level).
 MAX_LEVELS = 12
@@ -84,7 +113,10 @@ MAX_LEVELS = 12
 #: ``sqrt(d2) < rr`` has ``d2 < rr^2 (1 + 4 eps)``.
 _REJECT = 1.0 + 1e-9
 #: Status codes of the kernels.
-OK, OVERFLOW, NONPOSITIVE, ABORTED = 0, 1, 2, 3
+OK, OVERFLOW, NONPOSITIVE, ABORTED, WAITING = 0, 1, 2, 3, 4
+#: Turns a thread of a planned sweep spins on a neighbour in the other part before it
+#: gives the processor away (and tries again).
+SPIN_LIMIT = 1 << 18
 #: Particle modes with lists: listed, marked (searches the cells), escaped (searches the cells
 #: and marks the particles it comes near).
 LISTED, MARKED, ESCAPED = 0, 1, 2
@@ -416,19 +448,36 @@ def _insert(j, s, sid, ids, lists):
 
 
 @njit(cache=True)
+def _remove(j, s, lists):
+    """Take slot ``s`` out of the list of ``j`` (the order of the others kept)."""
+    nbr_start, nbr_len, nbr = lists[0], lists[1], lists[2]
+    a = nbr_start[j]
+    n_j = nbr_len[j]
+    for q in range(n_j):
+        if nbr[a + q] == s:
+            for u in range(q, n_j - 1):
+                nbr[a + u] = nbr[a + u + 1]
+            nbr_len[j] = n_j - 1
+            return
+
+
+@njit(cache=True)
 def _relist(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra):
     """Make the list of slot ``s`` anew where it is and put it into its neighbours' lists;
     escape where that does not fit."""
     pos, rad, ids, where = parts
     cand, ov_id, ov_v, order = bufs
     nbr_start, nbr_len, nbr, x_list, mode, marked = lists
+    a = nbr_start[s]
+    for q in range(nbr_len[s]):  # the lists stay symmetric: out of the old neighbours' lists
+        _remove(nbr[a + q], s, lists)
+    nbr_len[s] = 0
     r = rad[s]
     r_top = grid[0].max()
     # The neighbours keep moving within their own budgets b_j: reach b_s + 2 b_j beyond touch.
     m = _collect(s, pos[s, 0], pos[s, 1], pos[s, 2], r, half_skin * (r + 2.0 * r_top), parts,
                  grid, box, periodic, bufs)
     _sort_by_id(ov_id, m, order)
-    a = nbr_start[s]
     room = nbr_start[s + 1] - a
     kept = 0
     for q in range(m):
@@ -536,6 +585,16 @@ def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, bo
     return sx, sy, sz, srel, worst, met, moved
 
 
+@njit(cache=True, inline="always")
+def _keep(stats, a, b, c, d, e):
+    """``stats[0:5] = a, b, c, d, e``: a sweep's counts, kept for the next call."""
+    stats[0] = a
+    stats[1] = b
+    stats[2] = c
+    stats[3] = d
+    stats[4] = e
+
+
 # -- the relocation sweep (5.19), (5.20) ---------------------------------------------------------
 @njit(cache=True)
 def _sweep(start, order_slots, parts, grid, box, periodic, bufs, stats, half_skin, use_lists,
@@ -625,11 +684,7 @@ def _sweep_body(start, order_slots, parts, grid, box, periodic, bufs, stats, hal
             status = OVERFLOW
             stop = t + 1
             break
-    stats[0] = total
-    stats[1] = worst
-    stats[2] = met
-    stats[3] = far
-    stats[4] = longest
+    _keep(stats, total, worst, met, far, longest)
     return stop, status
 
 
@@ -651,107 +706,197 @@ def _relist_drifted(parts, grid, box, periodic, bufs, half_skin, lists, mark_ext
     return count
 
 
-@njit(cache=True)
-def _plan_sweep(order_slots, nbr_start, nbr_len, nbr, rank, npred, done, stack, plan):
-    """An order of execution for a sweep in ``order_slots`` (slots) that gives the sweep's
-    result and walks through memory: ``plan`` (slots), with ``rank[slot]`` the place of each
-    in the sweep order.
+def _item_pointer(context, builder, sig, args):
+    """The address of ``ary[i]`` for the intrinsics below (``args[0:2]`` = ary, i)."""
+    aryty = sig.args[0]
+    arr = context.make_array(aryty)(context, builder, args[0])
+    idx = context.cast(builder, args[1], sig.args[1], types.intp)
+    return cgutils.get_item_pointer(context, builder, aryty, arr, [idx])
 
-    Particle ``s`` reads the centres of its list only and writes its own, so two updates
-    commute unless one particle is in the other's list. ``s`` is put into the plan only when
-    every particle of its list that comes before it in the sweep order is in it; a particle
-    after it that holds ``s`` in its list waits for ``s`` the same way. So in the planned
-    order every particle reads exactly the centres it reads in the sweep order. The plan is a
-    scan of the slots (a Z-order curve through space) that takes each particle whose
-    predecessors are in, and right after it the particles behind the scan that it was the
-    last predecessor of (counted in ``npred``; they are its neighbours); a few passes over
-    the leftovers finish (a list entry that is not mutual only delays a particle to them).
+
+def _integer_item(ary, i) -> bool:
+    return (isinstance(ary, types.Array) and ary.ndim == 1
+            and isinstance(ary.dtype, types.Integer) and isinstance(i, types.Integer))
+
+
+@intrinsic
+def _load_acquire(typingctx, ary, i):
+    """``ary[i]`` read with acquire ordering: what the writer stored before its release
+    store is seen after it (a flag another thread sets)."""
+    if not _integer_item(ary, i):
+        return None
+
+    def codegen(context, builder, sig, args):
+        ptr = _item_pointer(context, builder, sig, args)
+        return builder.load_atomic(ptr, "acquire", sig.args[0].dtype.bitwidth // 8)
+
+    return ary.dtype(ary, i), codegen
+
+
+@intrinsic
+def _store_release(typingctx, ary, i, value):
+    """``ary[i] = value`` with release ordering: every store before it is seen by a thread
+    that reads ``value`` with :func:`_load_acquire`."""
+    if not (_integer_item(ary, i) and isinstance(value, types.Integer)):
+        return None
+
+    def codegen(context, builder, sig, args):
+        ptr = _item_pointer(context, builder, sig, args)
+        dtype = sig.args[0].dtype
+        val = context.cast(builder, args[2], sig.args[2], dtype)
+        builder.store_atomic(val, ptr, "release", dtype.bitwidth // 8)
+        return context.get_dummy_value()
+
+    return types.none(ary, i, value), codegen
+
+
+@njit(cache=True)
+def _plan_ready(s, rank, done, nbr_start, nbr_len, nbr):
+    """Whether every particle of the list of ``s`` that comes before it in the sweep order
+    is in the plan."""
+    rs = rank[s]
+    for p in range(nbr_start[s], nbr_start[s] + nbr_len[s]):
+        c = nbr[p]
+        if rank[c] < rs and done[c] == 0:
+            return False
+    return True
+
+
+@njit(cache=True)
+def _plan_take(h, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top, base, front):
+    """The next particle of part ``h`` that is ready for the plan: one its scan released
+    (``stack``), else the next of its own in slot order whose predecessors are in; -1 when
+    its scan is over."""
+    n = own.shape[0]
+    while True:
+        if top[h] > base[h]:
+            top[h] -= 1
+            s = stack[top[h]]
+        elif front[h] < n:
+            s = front[h]
+            front[h] += 1
+            if own[s] != h or npred[s] != 0:
+                continue
+        else:
+            return -1
+        if done[s] == 0 and _plan_ready(s, rank, done, nbr_start, nbr_len, nbr):
+            return s
+
+
+@njit(cache=True)
+def _plan_commit(s, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top, front,
+                 plan, filled):
+    """Put ``s`` into the plan of its part, and release onto its part's stack each later
+    neighbour behind that part's scan whose last predecessor it was."""
+    h = own[s]
+    done[s] = 1
+    plan[filled[h]] = s
+    filled[h] += 1
+    rs = rank[s]
+    for p in range(nbr_start[s], nbr_start[s] + nbr_len[s]):
+        c = nbr[p]
+        later = 1 if rank[c] > rs else 0  # no branch: the outcome is random
+        left = npred[c] - later
+        npred[c] = left
+        hc = own[c]
+        if later == 1 and left == 0 and c < front[hc]:
+            stack[top[hc]] = c
+            top[hc] += 1
+
+
+@njit(cache=True)
+def _plan_parts(order_slots, nbr_start, nbr_len, nbr, own, rank, npred, done, stack, plan,
+                cross):
+    """An order of execution for a sweep in ``order_slots`` (slots) that gives the sweep's
+    result, walks through memory and may be shared by two threads: ``plan`` (slots), the
+    particles of part 0 (``own == 0``) first, then those of part 1; returns how many are of
+    part 0. ``rank[slot]`` is the place of each in the sweep order, ``cross[slot]`` whether
+    it must wait for a particle of the other part.
+
+    Particle ``s`` reads the centres of its list only and writes its own, and the lists are
+    symmetric, so two updates commute unless the two particles are in each other's lists.
+    ``s`` enters the plan only when every particle of its list that comes before it in the
+    sweep order is in: in the plan every particle reads exactly the centres it reads in the
+    sweep order. The two parts are planned side by side, a particle each in turn: each part
+    scans its slots (a curve through space) and takes the particles whose predecessors are
+    in, and right after each the particles behind its scan that it was the last predecessor
+    of; a few passes over the leftovers finish. The plan's order of all the particles is a
+    sweep order too, so two threads, each running its part's plan and waiting where a
+    particle has a predecessor in the other part, never wait for each other at once.
     """
     n = order_slots.shape[0]
     for t in range(n):
         rank[order_slots[t]] = t
+    n0 = 0
     for s in range(n):
         done[s] = 0
         rs = rank[s]
+        hs = own[s]
         k = 0
+        other = 0
         for p in range(nbr_start[s], nbr_start[s] + nbr_len[s]):
-            k += 1 if rank[nbr[p]] < rs else 0  # no branch: the outcome is random
+            c = nbr[p]
+            before = 1 if rank[nbr[p]] < rs else 0  # no branch: the outcome is random
+            k += before
+            other |= before & (1 if own[c] != hs else 0)
         npred[s] = k
-    front = 0
-    top = 0
-    k = 0
+        cross[s] = other
+        n0 += 1 if hs == 0 else 0
+    base = np.array([0, n0])  # each part's plan, and its stack, start here
+    top = base.copy()
+    filled = base.copy()
+    front = np.zeros(2, np.int64)
     while True:
-        if top > 0:
-            top -= 1
-            s = stack[top]
-        elif front < n:
-            s = front
-            front += 1
-            if npred[s] != 0:
-                continue
-        else:
+        a = _plan_take(0, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top, base,
+                       front)
+        if a >= 0:
+            _plan_commit(a, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top,
+                         front, plan, filled)
+        b = _plan_take(1, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top, base,
+                       front)
+        if b >= 0:
+            _plan_commit(b, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top,
+                         front, plan, filled)
+        if a < 0 and b < 0:
             break
-        if done[s]:
-            continue
-        rs = rank[s]
-        a = nbr_start[s]
-        e = a + nbr_len[s]
-        ready = True
-        for p in range(a, e):
-            c = nbr[p]
-            if rank[c] < rs and done[c] == 0:
-                ready = False
-                break
-        if not ready:
-            continue
-        done[s] = 1
-        plan[k] = s
-        k += 1
-        for p in range(a, e):
-            c = nbr[p]
-            later = 1 if rank[c] > rs else 0  # no branch: the outcome is random
-            left = npred[c] - later
-            npred[c] = left
-            if later == 1 and left == 0 and c < front:
-                stack[top] = c
-                top += 1
-    while k < n:  # the leftovers; the earliest in the sweep order is always ready
+    while filled[0] + filled[1] - n0 < n:  # the leftovers: the earliest is always ready
         for s in range(n):
-            if done[s]:
-                continue
-            rs = rank[s]
-            ready = True
-            for p in range(nbr_start[s], nbr_start[s] + nbr_len[s]):
-                c = nbr[p]
-                if rank[c] < rs and done[c] == 0:
-                    ready = False
-                    break
-            if ready:
-                done[s] = 1
-                plan[k] = s
-                k += 1
+            if done[s] == 0 and _plan_ready(s, rank, done, nbr_start, nbr_len, nbr):
+                _plan_commit(s, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top,
+                             front, plan, filled)
+    return n0
 
 
-@njit(cache=True)
-def _sweep_planned(parts, grid, box, periodic, stats, half_skin, lists, work):
-    """:func:`_sweep_planned_body`, compiled apart for walls and for a periodic box."""
+@njit(cache=True, nogil=True)
+def _sweep_part(base, lo, hi, parts, grid, box, periodic, stats, half_skin, lists, work,
+                epoch):
+    """:func:`_sweep_part_body`, compiled apart for walls and for a periodic box."""
     if periodic:
-        return _sweep_planned_body(parts, grid, box, True, stats, half_skin, lists, work)
-    return _sweep_planned_body(parts, grid, box, False, stats, half_skin, lists, work)
+        return _sweep_part_body(base, lo, hi, parts, grid, box, True, stats, half_skin, lists,
+                                work, epoch)
+    return _sweep_part_body(base, lo, hi, parts, grid, box, False, stats, half_skin, lists,
+                            work, epoch)
 
 
 @njit(cache=True, inline="always")
-def _sweep_planned_body(parts, grid, box, periodic, stats, half_skin, lists, work):
-    """The sweep of :func:`_sweep` (list path), executed in the order of its plan
-    (:func:`_plan_sweep`): the same result, with the data streaming through the caches.
+def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin, lists,
+                     work, epoch):
+    """The sweep of :func:`_sweep` (list path) for the particles ``plan[lo:hi]`` of the part
+    of the plan that starts at ``base`` (:func:`_plan_parts`), in its order: with the other part run at the same
+    time by another thread (or before or after it), the result of the sweep, with the data
+    streaming through the caches.
 
-    The plan holds while every particle is listed and within its list budget: the caller
-    re-lists the drifted particles and plans again where that changed a list, and a particle
-    that would leave its budget in this sweep makes it give up: the centres are put back
-    (the cells may be stale: the caller re-cells) and the caller sweeps in the sweep order.
-    ``stats`` as in :func:`_sweep` (the summed relative overlap is added up in the sweep
-    order, as there). Returns OK, ABORTED, or OVERFLOW (done, but a cell was full: a
-    particle sits in a stale cell and the caller must rebuild).
+    A particle with a predecessor in the other part (``cross``) first waits for it to be
+    done (``finished[c] == epoch``, read with acquire ordering; each centre is published
+    with a release store). The plan holds while every particle is listed and within its
+    list budget: a particle that would leave its budget raises the shared flag, and both
+    parts stop (ABORTED; the caller puts the centres back from ``backup``). Cell moves are
+    only noted (``pending``), for the caller to make once both parts are done. A wait longer
+    than ``SPIN_LIMIT`` turns returns WAITING with the place to go on from, so that the
+    caller can give the processor away. ``stats[0:4]``: maximum relative overlap, overlaps
+    met, moves beyond the budget and beyond a quarter of it, and ``stats[4]`` the pending
+    cell moves; the summed overlaps go into ``srel[rank]`` for the caller to add up in the
+    sweep order. Returns ``(next place, status)``.
     """
     # Every array is taken out of its tuple once, here.
     pos = parts[0]
@@ -763,29 +908,51 @@ def _sweep_planned_body(parts, grid, box, periodic, stats, half_skin, lists, wor
     lvl_inv = grid[1]
     lvl_n = grid[2]
     lvl_off = grid[3]
-    members = grid[4]
-    counts = grid[5]
     cell_of = grid[6]
     level_of = grid[7]
     rank = work[0]
     plan = work[3]
     srel_t = work[5]
     backup = work[6]
-    n = pos.shape[0]
-    for s in range(n):
-        backup[s, 0] = pos[s, 0]
-        backup[s, 1] = pos[s, 1]
-        backup[s, 2] = pos[s, 2]
+    cross = work[7]
+    finished = work[8]
+    flag = work[9]
+    pending = work[10]
     box0 = box[0]
     box1 = box[1]
     box2 = box[2]
-    worst = stats[1]
-    met = stats[2]
-    far = stats[3]
-    longish = stats[4]
+    worst = stats[0]
+    met = int(stats[1])
+    far = int(stats[2])
+    longish = int(stats[3])
+    n_pending = int(stats[4])
     status = OK
-    for t in range(n):
+    stop = hi
+    for t in range(lo, hi):
         s = plan[t]
+        rs = rank[s]
+        if cross[s]:
+            spins = 0
+            for p in range(nbr_start[s], nbr_start[s] + nbr_len[s]):
+                c = nbr[p]
+                if rank[c] < rs:
+                    while _load_acquire(finished, c) != epoch:
+                        spins += 1
+                        if spins > SPIN_LIMIT or _load_acquire(flag, 0) != 0:
+                            break
+                    if spins > SPIN_LIMIT or _load_acquire(flag, 0) != 0:
+                        break
+            if _load_acquire(flag, 0) != 0:
+                status = ABORTED
+                stop = t
+                break
+            if spins > SPIN_LIMIT:
+                status = WAITING
+                stop = t
+                break
+        backup[s, 0] = pos[s, 0]
+        backup[s, 1] = pos[s, 1]
+        backup[s, 2] = pos[s, 2]
         x = pos[s, 0]
         y = pos[s, 1]
         z = pos[s, 2]
@@ -794,7 +961,7 @@ def _sweep_planned_body(parts, grid, box, periodic, stats, half_skin, lists, wor
                                                        nbr_start, nbr_len, nbr, box0, box1,
                                                        box2, periodic)
         met += m
-        srel_t[rank[s]] = srel
+        srel_t[rs] = srel
         if moved > 0:
             x = x + sx / moved
             y = y + sy / moved
@@ -805,53 +972,63 @@ def _sweep_planned_body(parts, grid, box, periodic, stats, half_skin, lists, wor
         step = max(abs(_image(x - pos[s, 0], box0, periodic)),
                    abs(_image(y - pos[s, 1], box1, periodic)),
                    abs(_image(z - pos[s, 2], box2, periodic)))
-        if step == 0.0:
-            continue
-        gx = _image(x - x_list[s, 0], box0, periodic)
-        gy = _image(y - x_list[s, 1], box1, periodic)
-        gz = _image(z - x_list[s, 2], box2, periodic)
-        b = half_skin * r
-        if gx * gx + gy * gy + gz * gz > b * b:
-            status = ABORTED  # its list may miss a particle it would now overlap
-            break
-        pos[s, 0] = x
-        pos[s, 1] = y
-        pos[s, 2] = z
-        if step > b:
-            far += 1
-        if step > QUARTER * b:
-            longish += 1
-        new = _cell_index(level_of[s], x, y, z, lvl_inv, lvl_n, lvl_off)
-        if new != cell_of[s] and not _move_to_cell(s, new, cell_of, members, counts):
-            status = OVERFLOW  # it stays in its old cell until the caller rebuilds
-    if status == ABORTED:
-        for u in range(n):
-            pos[u, 0] = backup[u, 0]
-            pos[u, 1] = backup[u, 1]
-            pos[u, 2] = backup[u, 2]
-        return ABORTED
-    total = stats[0]
-    for t in range(n):
-        total += srel_t[t]
-    stats[0] = total
-    stats[1] = worst
-    stats[2] = met
-    stats[3] = far
-    stats[4] = longish
-    return status
+        if step > 0.0:
+            gx = _image(x - x_list[s, 0], box0, periodic)
+            gy = _image(y - x_list[s, 1], box1, periodic)
+            gz = _image(z - x_list[s, 2], box2, periodic)
+            b = half_skin * r
+            if gx * gx + gy * gy + gz * gz > b * b:
+                _store_release(flag, 0, 1)  # its list may miss a particle it would overlap
+                status = ABORTED
+                stop = t
+                break
+            pos[s, 0] = x
+            pos[s, 1] = y
+            pos[s, 2] = z
+            if step > b:
+                far += 1
+            if step > QUARTER * b:
+                longish += 1
+            if _cell_index(level_of[s], x, y, z, lvl_inv, lvl_n, lvl_off) != cell_of[s]:
+                pending[base + n_pending] = s  # in this part's own stretch of plan
+                n_pending += 1
+        _store_release(finished, s, epoch)
+    _keep(stats, worst, met, far, longish, n_pending)
+    return stop, status
 
 
 @njit(cache=True)
-def _recell(pos, grid):
-    """Put every slot into the cell of its centre; False if a cell overflowed."""
+def _finish_parts(pos, grid, stats, work, n0, status):
+    """After both parts of a planned sweep: make their noted cell moves and add the summed
+    overlaps up in the sweep order (OK; OVERFLOW if a cell was full: the caller rebuilds),
+    or put every centre back (ABORTED)."""
+    n = pos.shape[0]
+    plan, srel_t, backup, pending = work[3], work[5], work[6], work[10]
+    done_upto = (int(stats[0, 5]), int(stats[1, 5]))
+    if status == ABORTED:
+        for h in range(2):
+            lo = 0 if h == 0 else n0
+            for t in range(lo, done_upto[h]):
+                s = plan[t]
+                pos[s, 0] = backup[s, 0]
+                pos[s, 1] = backup[s, 1]
+                pos[s, 2] = backup[s, 2]
+        return ABORTED
     lvl_rmax, lvl_inv, lvl_n, lvl_off, members, counts, cell_of, level_of = grid
-    ok = True
-    for s in range(pos.shape[0]):
-        new = _cell_index(level_of[s], pos[s, 0], pos[s, 1], pos[s, 2], lvl_inv, lvl_n,
-                          lvl_off)
-        if new != cell_of[s] and not _move_to_cell(s, new, cell_of, members, counts):
-            ok = False
-    return ok
+    status = OK
+    for h in range(2):
+        lo = 0 if h == 0 else n0
+        for q in range(lo, lo + int(stats[h, 4])):
+            s = pending[q]
+            new = _cell_index(level_of[s], pos[s, 0], pos[s, 1], pos[s, 2], lvl_inv, lvl_n,
+                              lvl_off)
+            if not _move_to_cell(s, new, cell_of, members, counts):
+                status = OVERFLOW  # it stays in its old cell until the caller rebuilds
+    total = 0.0
+    for t in range(n):
+        total += srel_t[t]
+    stats[0, 6] = total
+    return status
 
 
 @njit(cache=True)
@@ -1184,9 +1361,12 @@ class CellGrid:
     CELL_ROOM = 4
     CELL_ROOM_FRACTION = 0.5
     #: Sweeps of at least this many particles run in the memory-friendly order where they
-    #: may (see :func:`_sweep_planned`); below, the data are near enough in the caches for
-    #: the plans not to pay.
+    #: may (see :func:`_sweep_part`); below, the data are near enough in the caches for the
+    #: plans not to pay in one thread...
     SCHEDULE_MIN_N = 50_000
+    #: ... and from this many on in two threads where :func:`sweep_threads` allows (the
+    #: planned order then shares the work: each thread sweeps half the box).
+    THREAD_MIN_N = 10_000
     #: ... if no move of the last sweep was longer than a quarter of the list budget,
     #: ... after re-listing the particles that drifted beyond this fraction of their budget
     #: (beyond the smaller fraction when a new plan is made).
@@ -1216,7 +1396,7 @@ class CellGrid:
         self._bufs = (np.empty(n, np.int64), np.empty(n, np.int64), np.empty((n, 5)),
                       np.empty(n, np.int64))
         self._lists = (np.zeros(n + 1, np.int64), np.zeros(n, np.int64),
-                       np.empty(16 * n, np.int64), np.empty((n, 3)), np.zeros(n, np.int8),
+                       np.empty(16 * n, np.int32), np.empty((n, 3)), np.zeros(n, np.int8),
                        np.zeros(1, np.int64))
         self.lists = False
         self.calm = False  # whether the last sweep moved few particles beyond their budget
@@ -1229,6 +1409,10 @@ class CellGrid:
         self._plan_for = None  # the sweep order (particle indices) the plan is made for
         self.long_moves = n  # the last sweep's moves beyond a quarter of the list budget
         self._work = None
+        self._plan_parts = 0  # the parts the plan is made for
+        self._n0 = n  # the particles of its first part
+        self._epoch = 0  # planned sweeps run (the marks of the particles done)
+        self._executor = None  # the thread of a plan's second part
         self._part = np.empty(n)  # per particle, by id (measure)
         self._flag = np.empty(n, np.int8)  # per particle, by id (grow)
         self.rebuild()
@@ -1271,7 +1455,7 @@ class CellGrid:
             if p >= 0:
                 break
             old = self._lists
-            self._lists = (old[0], old[1], np.empty(2 * old[2].size, np.int64), old[3],
+            self._lists = (old[0], old[1], np.empty(2 * old[2].size, np.int32), old[3],
                            old[4], old[5])
         self.lists = True
         self.list_builds += 1
@@ -1325,20 +1509,14 @@ class CellGrid:
         order_slots = self.where[order_ids]
         stats = np.zeros(5)
         if self._may_schedule(order_ids, order_slots):
-            status = _sweep_planned(self._parts, self._grid, self.box, self.periodic, stats,
-                                    self.half_skin, self._lists, self._work)
-            if status == ABORTED:
-                self.aborted += 1
-                stats[:] = 0.0
-                if not _recell(self.pos, self._grid):
-                    self.rebuild()
-                    order_slots = self.where[order_ids]
-            else:
+            status, planned = self._sweep_planned()
+            if status != ABORTED:
                 self.scheduled += 1
                 if status == OVERFLOW:
                     self.rebuild()
                     self._build_lists()
-                return self._finish_sweep(stats)
+                return self._finish_sweep(planned)
+            self.aborted += 1  # the centres are as they were: sweep in the sweep order
         self._plan_for = None  # the sweep may re-list particles: plan anew
         t = 0
         while t < n:
@@ -1359,12 +1537,24 @@ class CellGrid:
         self.long_moves = int(stats[4])
         return float(stats[0]), float(stats[1]), int(stats[2])
 
+    @property
+    def threads(self) -> int:
+        """Threads a planned sweep of this grid uses: 2 from :attr:`THREAD_MIN_N` particles
+        on where :func:`sweep_threads` allows two, else 1."""
+        if self.n_particles < self.THREAD_MIN_N:
+            return 1
+        return min(2, sweep_threads())
+
     def _may_schedule(self, order_ids, order_slots) -> bool:
         """Whether the next sweep may run in the memory-friendly order of
-        :func:`_sweep_planned` (lists in use, every particle listed, the last sweep's moves
+        :func:`_sweep_part` (lists in use, every particle listed, the last sweep's moves
         well inside the budgets), after re-listing the drifted particles and making the plan
         where it is not made for this sweep order and these lists."""
-        if not (self.schedule and self.lists and self.n_particles >= self.SCHEDULE_MIN_N):
+        if not (self.schedule and self.lists):
+            return False
+        n = self.n_particles
+        parts = self.threads
+        if n < self.SCHEDULE_MIN_N and parts == 1:
             return False
         if self.long_moves > 0:
             return False
@@ -1379,18 +1569,79 @@ class CellGrid:
         if self.marked > 0:  # a re-listing did not fit: make the lists anew
             self._build_lists()
         if self._work is None:
-            n = self.n_particles
-            # rank, npred, stack, plan, done, summed overlaps by rank, centres before
+            # rank, npred, stack, plan, done, summed overlaps by rank, centres before,
+            # cross, finished (epoch), abort flag, pending cell moves, part
             self._work = (np.empty(n, np.int64), np.empty(n, np.int64), np.empty(n, np.int64),
                           np.empty(n, np.int64), np.empty(n, np.int8), np.empty(n),
-                          np.empty((n, 3)))
-        if self._plan_for is not order_ids:
+                          np.empty((n, 3)), np.empty(n, np.int8), np.zeros(n, np.int64),
+                          np.zeros(1, np.int64), np.empty(n, np.int64), np.zeros(n, np.int8))
+        if self._plan_for is not order_ids or self._plan_parts != parts:
             w = self._work
-            _plan_sweep(order_slots, self._lists[0], self._lists[1], self._lists[2], w[0],
-                        w[1], w[4], w[2], w[3])
+            own = w[11]
+            if parts == 2:  # two halves of the box across its longest side
+                axis = int(np.argmax(self.box))
+                x = self.pos[:, axis]
+                own[:] = x >= np.median(x)
+            else:
+                own[:] = 0
+            self._n0 = _plan_parts(order_slots, self._lists[0], self._lists[1], self._lists[2],
+                                   own, w[0], w[1], w[4], w[2], w[3], w[7])
             self._plan_for = order_ids
+            self._plan_parts = parts
             self.plans += 1
         return True
+
+    def _run_part(self, lo: int, hi: int, stats, other=None) -> int:
+        """Run ``plan[lo:hi]`` (:func:`_sweep_part`), giving the processor away while it
+        waits long for the other part (``other``, its future where it runs in a thread, is
+        told to stop if that thread failed); ``stats[5]`` = where it stopped."""
+        t = lo
+        while True:
+            t, status = _sweep_part(lo, t, hi, self._parts, self._grid, self.box, self.periodic,
+                                    stats, self.half_skin, self._lists, self._work,
+                                    self._epoch)
+            if status != WAITING:
+                stats[5] = t
+                return status
+            if other is not None and other.done():
+                self._work[9][0] = 1  # it stopped short: so do we
+            time.sleep(0)
+
+    def _sweep_planned(self):
+        """One sweep along the plan, in two threads where the plan has two parts. Returns
+        (status, stats as :func:`_sweep` leaves them)."""
+        n = self.n_particles
+        n0 = self._n0
+        self._epoch += 1
+        self._work[9][0] = 0
+        part = np.zeros((2, 8))
+        if self._plan_parts == 2 and 0 < n0 < n:
+            future = self._pool().submit(self._run_part, n0, n, part[1])
+            try:
+                first = self._run_part(0, n0, part[0], future)
+            except BaseException:  # interrupted: stop the other thread before going
+                self._work[9][0] = 1
+                future.exception()
+                raise
+            second = future.result()
+            status = ABORTED if ABORTED in (first, second) else OK
+        else:
+            part[1, 5] = n0
+            status = self._run_part(0, n0, part[0])
+            if n0 < n:
+                status = max(status, self._run_part(n0, n, part[1]))
+        status = _finish_parts(self.pos, self._grid, part, self._work, n0, status)
+        stats = np.array([part[0, 6], part[:, 0].max(), part[:, 1].sum(), part[:, 2].sum(),
+                          part[:, 3].sum()])
+        return status, stats
+
+    def _pool(self):
+        if self._executor is None:
+            from concurrent.futures import ThreadPoolExecutor
+
+            self._executor = ThreadPoolExecutor(1, thread_name_prefix="solderpaste-sweep")
+            weakref.finalize(self, self._executor.shutdown, wait=False)
+        return self._executor
 
     def measure(self) -> tuple[float, float, int]:
         """(summed relative overlap over ordered pairs, maximum relative overlap,

@@ -8,6 +8,7 @@ same Dataset in-process, on a process pool or on a dask.distributed cluster.
 from __future__ import annotations
 
 import contextlib
+import os
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
@@ -238,6 +239,13 @@ def _progress_bar(total: int, progress: bool, description: str):
     return tqdm(total=total, desc=description, unit="point", file=sys.stderr)
 
 
+def _one_thread_each() -> None:
+    # The workers of a pool share the processors already: a packing's planned sweeps run in
+    # one thread each (solderpaste.packing._kernels.sweep_threads), which gives the same
+    # packing to the bit.
+    os.environ.setdefault("SOLDERPASTE_THREADS", "1")
+
+
 @contextlib.contextmanager
 def open_executor(*, workers: int | None = None, scheduler: str | None = None) -> Iterator[Executor]:
     """The executor the command line asks for: in-process by default, a process pool with
@@ -262,7 +270,7 @@ def open_executor(*, workers: int | None = None, scheduler: str | None = None) -
         if workers > 1:
             from concurrent.futures import ProcessPoolExecutor
 
-            with ProcessPoolExecutor(max_workers=workers) as pool:
+            with ProcessPoolExecutor(max_workers=workers, initializer=_one_thread_each) as pool:
                 yield pool
             return
     yield SerialExecutor()
