@@ -237,7 +237,7 @@ def _cell_index(k, x, y, z, lvl_inv, lvl_n, lvl_off):
     return lvl_off[k] + ix + lvl_n[k, 0] * (iy + lvl_n[k, 1] * iz)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _range(x, reach, inverse_width, m, periodic):
     lo = int(math.floor((x - reach) * inverse_width))
     hi = int(math.floor((x + reach) * inverse_width))
@@ -248,7 +248,7 @@ def _range(x, reach, inverse_width, m, periodic):
     return max(lo, 0), min(hi, m - 1)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _gather(x, y, z, reach, grid, periodic, cand):
     """Slots of every particle ``j`` that may lie within ``reach + r_j`` of ``(x, y, z)``."""
     lvl_rmax, lvl_inv, lvl_n, lvl_off, members, counts, cell_of, level_of = grid
@@ -272,14 +272,20 @@ def _gather(x, y, z, reach, grid, periodic, cand):
     return nc
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _image(d, length, periodic):
+    """The nearest image of a separation ``d`` along a side ``length``.
+
+    Every kernel that reads it is compiled apart for walls and for a periodic box (a wrapper
+    passes ``periodic`` on as a constant): with ``periodic`` only known at run time, the
+    compiler computes the periodic branch — a division and a rounding per coordinate — and
+    then selects, which made a wall-bounded pass over the particles some 40 times slower."""
     if periodic:
         return d - length * math.floor(d / length + 0.5)
     return d
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _place(x, r, length, periodic):
     """A coordinate after a move: inside the walls (centre at least r from each), or wrapped."""
     if periodic:
@@ -327,7 +333,7 @@ def _sort_by_id(ov_id, m, order):
         order[p + 1] = v
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _collect(s, x, y, z, reach, extra, parts, grid, box, periodic, bufs):
     """Neighbours ``j`` of slot ``s`` at ``(x, y, z)`` with ``l < (reach + r_j) + extra``.
 
@@ -365,8 +371,8 @@ def _collect(s, x, y, z, reach, extra, parts, grid, box, periodic, bufs):
 
 
 # -- lists ----------------------------------------------------------------------------------------
-@njit(cache=True)
-def _build_lists(parts, grid, box, periodic, bufs, half_skin, slack, lists):
+@njit(cache=True, inline="always")
+def _build_lists_body(parts, grid, box, periodic, bufs, half_skin, slack, lists):
     """Verlet lists (slots, in increasing id) with ``slack`` spare entries each: every ``j``
     with ``l < (r_i + r_j)(1 + half_skin)``. Returns the entries used, or -1 if ``nbr`` is too
     short."""
@@ -402,6 +408,14 @@ def _build_lists(parts, grid, box, periodic, bufs, half_skin, slack, lists):
 
 
 @njit(cache=True)
+def _build_lists(parts, grid, box, periodic, bufs, half_skin, slack, lists):
+    # compiled apart for walls and for a periodic box (see _image)
+    if periodic:
+        return _build_lists_body(parts, grid, box, True, bufs, half_skin, slack, lists)
+    return _build_lists_body(parts, grid, box, False, bufs, half_skin, slack, lists)
+
+
+@njit(cache=True, inline="always")
 def _mark(x, y, z, reach, grid, periodic, bufs, lists):
     """Every listed particle that may come within reach of ``(x, y, z)`` searches the cells."""
     cand = bufs[0]
@@ -516,7 +530,7 @@ def _repair(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra):
               lists)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _cell_sums(s, x, y, z, r, worst, parts, grid, box, periodic, bufs):
     """The sums of a relocation (5.19), (5.20) over the particles that slot ``s`` at
     ``(x, y, z)`` overlaps, found in the cells and taken in increasing id: ``(sx, sy, sz,
@@ -688,22 +702,49 @@ def _sweep_body(start, order_slots, parts, grid, box, periodic, bufs, stats, hal
     return stop, status
 
 
-@njit(cache=True)
-def _relist_drifted(parts, grid, box, periodic, bufs, half_skin, lists, mark_extra, limit):
+@njit(cache=True, inline="always")
+def _drifted(s, pos, rad, x_list, mode, box0, box1, box2, periodic, limit):
+    """Whether listed slot ``s`` is farther than ``limit`` radii from its list position."""
+    gx = _image(pos[s, 0] - x_list[s, 0], box0, periodic)
+    gy = _image(pos[s, 1] - x_list[s, 1], box1, periodic)
+    gz = _image(pos[s, 2] - x_list[s, 2], box2, periodic)
+    b = limit * rad[s]
+    return mode[s] == LISTED and gx * gx + gy * gy + gz * gz > b * b
+
+
+@njit(cache=True, inline="always")
+def _relist_drifted_body(parts, grid, box, periodic, bufs, half_skin, lists, mark_extra, limit,
+                    most):
     """Re-list every listed slot farther than ``limit`` radii from its list position (in slot
-    order: only the lists change, not the packing). Returns how many."""
+    order: only the lists change, not the packing) and return how many; but if there are
+    more than ``most``, none, and return ``-how many`` (all the lists are cheaper made anew
+    than that many one by one, as after a disturbance)."""
     pos, rad = parts[0], parts[1]
     x_list, mode = lists[3], lists[4]
+    box0 = box[0]
+    box1 = box[1]
+    box2 = box[2]
     count = 0
     for s in range(pos.shape[0]):
-        gx = _image(pos[s, 0] - x_list[s, 0], box[0], periodic)
-        gy = _image(pos[s, 1] - x_list[s, 1], box[1], periodic)
-        gz = _image(pos[s, 2] - x_list[s, 2], box[2], periodic)
-        b = limit * rad[s]
-        if mode[s] == LISTED and gx * gx + gy * gy + gz * gz > b * b:
-            _relist(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra)
+        if _drifted(s, pos, rad, x_list, mode, box0, box1, box2, periodic, limit):
             count += 1
+    if count > most:
+        return -count
+    if count > 0:
+        for s in range(pos.shape[0]):
+            if _drifted(s, pos, rad, x_list, mode, box0, box1, box2, periodic, limit):
+                _relist(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra)
     return count
+
+
+@njit(cache=True)
+def _relist_drifted(parts, grid, box, periodic, bufs, half_skin, lists, mark_extra, limit, most):
+    # compiled apart for walls and for a periodic box (see _image)
+    if periodic:
+        return _relist_drifted_body(parts, grid, box, True, bufs, half_skin, lists, mark_extra,
+                                    limit, most)
+    return _relist_drifted_body(parts, grid, box, False, bufs, half_skin, lists, mark_extra, limit,
+                                most)
 
 
 def _item_pointer(context, builder, sig, args):
@@ -882,9 +923,9 @@ def _sweep_part(base, lo, hi, parts, grid, box, periodic, stats, half_skin, list
 def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin, lists,
                      work, epoch):
     """The sweep of :func:`_sweep` (list path) for the particles ``plan[lo:hi]`` of the part
-    of the plan that starts at ``base`` (:func:`_plan_parts`), in its order: with the other part run at the same
-    time by another thread (or before or after it), the result of the sweep, with the data
-    streaming through the caches.
+    of the plan that starts at ``base`` (:func:`_plan_parts`), in its order: with the other
+    part run at the same time by another thread (or before or after it), the result of the
+    sweep, with the data streaming through the caches.
 
     A particle with a predecessor in the other part (``cross``) first waits for it to be
     done (``finished[c] == epoch``, read with acquire ordering; each centre is published
@@ -1031,8 +1072,8 @@ def _finish_parts(pos, grid, stats, work, n0, status):
     return status
 
 
-@njit(cache=True)
-def _displace(new_pos, parts, grid, box, periodic, bufs, half_skin, use_lists, lists,
+@njit(cache=True, inline="always")
+def _displace_body(new_pos, parts, grid, box, periodic, bufs, half_skin, use_lists, lists,
               mark_extra):
     """Move every slot to ``new_pos`` (slot order), keeping cells and lists true. Returns
     False if a cell overflowed (the caller rebuilds)."""
@@ -1061,7 +1102,17 @@ def _displace(new_pos, parts, grid, box, periodic, bufs, half_skin, use_lists, l
 
 
 @njit(cache=True)
-def _measure(parts, grid, box, periodic, bufs, stats, part):
+def _displace(new_pos, parts, grid, box, periodic, bufs, half_skin, use_lists, lists, mark_extra):
+    # compiled apart for walls and for a periodic box (see _image)
+    if periodic:
+        return _displace_body(new_pos, parts, grid, box, True, bufs, half_skin, use_lists, lists,
+                              mark_extra)
+    return _displace_body(new_pos, parts, grid, box, False, bufs, half_skin, use_lists, lists,
+                          mark_extra)
+
+
+@njit(cache=True, inline="always")
+def _measure_body(parts, grid, box, periodic, bufs, stats, part):
     """The overlaps of the whole state: stats = (summed relative overlap over ordered pairs,
     maximum relative overlap, overlapping pairs).
 
@@ -1096,9 +1147,17 @@ def _measure(parts, grid, box, periodic, bufs, stats, part):
     stats[2] = met // 2
 
 
-# -- the Appendix 1 'grow' step -----------------------------------------------------------------
 @njit(cache=True)
-def _grow_screen(parts, grid, box, periodic, bufs, max_contacts, wall_margin, use_lists,
+def _measure(parts, grid, box, periodic, bufs, stats, part):
+    # compiled apart for walls and for a periodic box (see _image)
+    if periodic:
+        return _measure_body(parts, grid, box, True, bufs, stats, part)
+    return _measure_body(parts, grid, box, False, bufs, stats, part)
+
+
+# -- the Appendix 1 'grow' step -----------------------------------------------------------------
+@njit(cache=True, inline="always")
+def _grow_screen_body(parts, grid, box, periodic, bufs, max_contacts, wall_margin, use_lists,
                  lists, flag):
     """``flag[id]`` = 1 for the particles that 'grow' must look at, as the packing is now:
     away from the walls, with at most ``max_contacts`` overlaps. In slot (spatial) order."""
@@ -1134,6 +1193,17 @@ def _grow_screen(parts, grid, box, periodic, bufs, max_contacts, wall_margin, us
 
 
 @njit(cache=True)
+def _grow_screen(parts, grid, box, periodic, bufs, max_contacts, wall_margin, use_lists, lists,
+                 flag):
+    # compiled apart for walls and for a periodic box (see _image)
+    if periodic:
+        return _grow_screen_body(parts, grid, box, True, bufs, max_contacts, wall_margin,
+                                 use_lists, lists, flag)
+    return _grow_screen_body(parts, grid, box, False, bufs, max_contacts, wall_margin, use_lists,
+                             lists, flag)
+
+
+@njit(cache=True)
 def _flag_near(x, y, z, reach, grid, periodic, bufs, ids, flag):
     """``flag[id]`` = 1 for every particle that may lie within ``reach + r_j`` of a point."""
     cand = bufs[0]
@@ -1142,8 +1212,8 @@ def _flag_near(x, y, z, reach, grid, periodic, bufs, ids, flag):
         flag[ids[cand[q]]] = 1
 
 
-@njit(cache=True)
-def _grow(start, order_ids, parts, grid, box, periodic, bufs, caps, search, divisor,
+@njit(cache=True, inline="always")
+def _grow_body(start, order_ids, parts, grid, box, periodic, bufs, caps, search, divisor,
           max_contacts, wall_margin, clip_gaps, sorted_insert, out, half_skin, use_lists,
           lists, mark_extra, flag):
     """Appendix 1 ``grow``: enlarge each particle with at most ``max_contacts`` overlaps by the
@@ -1282,9 +1352,23 @@ def _grow(start, order_ids, parts, grid, box, periodic, bufs, caps, search, divi
     return n
 
 
-# -- contacts -------------------------------------------------------------------------------------
 @njit(cache=True)
-def _contacts(parts, grid, box, periodic, bufs, gap, out):
+def _grow(start, order_ids, parts, grid, box, periodic, bufs, caps, search, divisor, max_contacts,
+          wall_margin, clip_gaps, sorted_insert, out, half_skin, use_lists, lists, mark_extra,
+          flag):
+    # compiled apart for walls and for a periodic box (see _image)
+    if periodic:
+        return _grow_body(start, order_ids, parts, grid, box, True, bufs, caps, search, divisor,
+                          max_contacts, wall_margin, clip_gaps, sorted_insert, out, half_skin,
+                          use_lists, lists, mark_extra, flag)
+    return _grow_body(start, order_ids, parts, grid, box, False, bufs, caps, search, divisor,
+                      max_contacts, wall_margin, clip_gaps, sorted_insert, out, half_skin,
+                      use_lists, lists, mark_extra, flag)
+
+
+# -- contacts -------------------------------------------------------------------------------------
+@njit(cache=True, inline="always")
+def _contacts_body(parts, grid, box, periodic, bufs, gap, out):
     """``out[id]`` = neighbours of each particle with a gap below ``gap`` times its radius."""
     pos, rad, ids, where = parts
     n = where.shape[0]
@@ -1295,7 +1379,15 @@ def _contacts(parts, grid, box, periodic, bufs, gap, out):
 
 
 @njit(cache=True)
-def _pair_list(parts, grid, box, periodic, bufs, extra, out_i, out_j, out_gap):
+def _contacts(parts, grid, box, periodic, bufs, gap, out):
+    # compiled apart for walls and for a periodic box (see _image)
+    if periodic:
+        return _contacts_body(parts, grid, box, True, bufs, gap, out)
+    return _contacts_body(parts, grid, box, False, bufs, gap, out)
+
+
+@njit(cache=True, inline="always")
+def _pair_list_body(parts, grid, box, periodic, bufs, extra, out_i, out_j, out_gap):
     """Every pair (i < j) with a gap below ``extra``; returns how many (or -1 if the output
     arrays are too short)."""
     pos, rad, ids, where = parts
@@ -1317,6 +1409,14 @@ def _pair_list(parts, grid, box, periodic, bufs, extra, out_i, out_j, out_gap):
                 out_gap[p] = ov_v[q, 3] - ov_v[q, 4]
                 p += 1
     return p
+
+
+@njit(cache=True)
+def _pair_list(parts, grid, box, periodic, bufs, extra, out_i, out_j, out_gap):
+    # compiled apart for walls and for a periodic box (see _image)
+    if periodic:
+        return _pair_list_body(parts, grid, box, True, bufs, extra, out_i, out_j, out_gap)
+    return _pair_list_body(parts, grid, box, False, bufs, extra, out_i, out_j, out_gap)
 
 
 class CellGrid:
@@ -1356,6 +1456,9 @@ class CellGrid:
     LIST_CALM_LIMIT = 0.02
     #: Spare entries of each list, for particles that are re-listed near it.
     LIST_SLACK = 4
+    #: Where more than this fraction of the particles has drifted to be re-listed, every
+    #: list is made anew instead (one by one costs some three times as much per particle).
+    LIST_RELIST_FRACTION = 0.1
     #: Spare places in each cell (at least CELL_ROOM, or this fraction of the fullest cell)
     #: before a particle moving in forces a rebuild.
     CELL_ROOM = 4
@@ -1367,6 +1470,7 @@ class CellGrid:
     #: ... and from this many on in two threads where :func:`sweep_threads` allows (the
     #: planned order then shares the work: each thread sweeps half the box).
     THREAD_MIN_N = 10_000
+    SPLIT_AXIS = None
     #: ... if no move of the last sweep was longer than a quarter of the list budget,
     #: ... after re-listing the particles that drifted beyond this fraction of their budget
     #: (beyond the smaller fraction when a new plan is made).
@@ -1562,11 +1666,15 @@ class CellGrid:
         # sweeps that reuse it only those beyond SCHEDULE_DRIFT (moves below a quarter of the
         # budget take many sweeps to get there), so that a plan usually lasts its block.
         drift = self.SCHEDULE_DRIFT if self._plan_for is order_ids else self.SCHEDULE_PLAN_DRIFT
-        if self.marked == 0 and _relist_drifted(
-                self._parts, self._grid, self.box, self.periodic, self._bufs, self.half_skin,
-                self._lists, self._mark_extra, drift * self.half_skin) > 0:
-            self._plan_for = None
-        if self.marked > 0:  # a re-listing did not fit: make the lists anew
+        relisted = 0
+        if self.marked == 0:
+            relisted = _relist_drifted(self._parts, self._grid, self.box, self.periodic,
+                                       self._bufs, self.half_skin, self._lists,
+                                       self._mark_extra, drift * self.half_skin,
+                                       int(self.LIST_RELIST_FRACTION * n))
+            if relisted:
+                self._plan_for = None
+        if self.marked > 0 or relisted < 0:  # a re-listing did not fit, or too many drifted
             self._build_lists()
         if self._work is None:
             # rank, npred, stack, plan, done, summed overlaps by rank, centres before,
@@ -1579,7 +1687,7 @@ class CellGrid:
             w = self._work
             own = w[11]
             if parts == 2:  # two halves of the box across its longest side
-                axis = int(np.argmax(self.box))
+                axis = int(np.argmax(self.box)) if self.SPLIT_AXIS is None else self.SPLIT_AXIS
                 x = self.pos[:, axis]
                 own[:] = x >= np.median(x)
             else:
