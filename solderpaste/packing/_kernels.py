@@ -1470,6 +1470,8 @@ class CellGrid:
     #: ... and from this many on in two threads where :func:`sweep_threads` allows (the
     #: planned order then shares the work: each thread sweeps half the box).
     THREAD_MIN_N = 10_000
+    #: The axis the two halves are cut across (None: the box's longest side; at 2x10^4 in a
+    #: cube the axis made no measurable difference).
     SPLIT_AXIS = None
     #: ... if no move of the last sweep was longer than a quarter of the list budget,
     #: ... after re-listing the particles that drifted beyond this fraction of their budget
