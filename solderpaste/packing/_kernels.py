@@ -249,7 +249,7 @@ def _range(x, reach, inverse_width, m, periodic):
 
 
 @njit(cache=True, inline="always")
-def _gather(x, y, z, reach, grid, periodic, cand):
+def _gather_body(x, y, z, reach, grid, periodic, cand):
     """Slots of every particle ``j`` that may lie within ``reach + r_j`` of ``(x, y, z)``."""
     lvl_rmax, lvl_inv, lvl_n, lvl_off, members, counts, cell_of, level_of = grid
     nc = 0
@@ -270,6 +270,14 @@ def _gather(x, y, z, reach, grid, periodic, cand):
                         cand[nc] = members[cell, q]
                         nc += 1
     return nc
+
+
+@njit(cache=True)
+def _gather(x, y, z, reach, grid, periodic, cand):
+    # compiled apart for walls and for a periodic box (see _image)
+    if periodic:
+        return _gather_body(x, y, z, reach, grid, True, cand)
+    return _gather_body(x, y, z, reach, grid, False, cand)
 
 
 @njit(cache=True, inline="always")
@@ -334,7 +342,7 @@ def _sort_by_id(ov_id, m, order):
 
 
 @njit(cache=True, inline="always")
-def _collect(s, x, y, z, reach, extra, parts, grid, box, periodic, bufs):
+def _collect_body(s, x, y, z, reach, extra, parts, grid, box, periodic, bufs):
     """Neighbours ``j`` of slot ``s`` at ``(x, y, z)`` with ``l < (reach + r_j) + extra``.
 
     Fills ``ov_id`` (their ids), ``cand`` (their slots, in the same order) and ``ov_v`` rows
@@ -343,7 +351,7 @@ def _collect(s, x, y, z, reach, extra, parts, grid, box, periodic, bufs):
     """
     pos, rad, ids, where = parts
     cand, ov_id, ov_v, order = bufs
-    nc = _gather(x, y, z, reach + extra, grid, periodic, cand)
+    nc = _gather_body(x, y, z, reach + extra, grid, periodic, cand)
     m = 0
     for q in range(nc):
         c = cand[q]
@@ -368,6 +376,14 @@ def _collect(s, x, y, z, reach, extra, parts, grid, box, periodic, bufs):
             ov_v[m, 4] = rr
             m += 1
     return m
+
+
+@njit(cache=True)
+def _collect(s, x, y, z, reach, extra, parts, grid, box, periodic, bufs):
+    # compiled apart for walls and for a periodic box (see _image)
+    if periodic:
+        return _collect_body(s, x, y, z, reach, extra, parts, grid, box, True, bufs)
+    return _collect_body(s, x, y, z, reach, extra, parts, grid, box, False, bufs)
 
 
 # -- lists ----------------------------------------------------------------------------------------
@@ -415,7 +431,7 @@ def _build_lists(parts, grid, box, periodic, bufs, half_skin, slack, lists):
     return _build_lists_body(parts, grid, box, False, bufs, half_skin, slack, lists)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _mark(x, y, z, reach, grid, periodic, bufs, lists):
     """Every listed particle that may come within reach of ``(x, y, z)`` searches the cells."""
     cand = bufs[0]
@@ -530,7 +546,7 @@ def _repair(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra):
               lists)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _cell_sums(s, x, y, z, r, worst, parts, grid, box, periodic, bufs):
     """The sums of a relocation (5.19), (5.20) over the particles that slot ``s`` at
     ``(x, y, z)`` overlaps, found in the cells and taken in increasing id: ``(sx, sy, sz,
