@@ -152,6 +152,21 @@ def test_the_sweep_threads_follow_solderpaste_threads(value, expected, monkeypat
     assert 1 <= sweep_threads() <= 2
 
 
+def test_a_packing_run_in_a_thread_of_its_own_sweeps_in_one(monkeypatch):
+    # As a dask worker runs it: the caller is parallel already.
+    import threading
+
+    monkeypatch.setenv("SOLDERPASTE_THREADS", "2")
+    monkeypatch.setattr(CellGrid, "THREAD_MIN_N", 0)
+    grid = CellGrid(np.array([[1.0, 1, 1], [2.5, 1, 1]]), np.ones(2), np.array([4.0, 2, 2]),
+                    periodic=False)
+    seen = []
+    worker = threading.Thread(target=lambda: seen.append(grid.threads))
+    worker.start()
+    worker.join()
+    assert grid.threads == 2 and seen == [1]
+
+
 def test_pool_workers_sweep_in_one_thread_each(monkeypatch):
     from solderpaste.studies.sweep import _one_thread_each
 

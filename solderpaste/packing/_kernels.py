@@ -81,6 +81,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 import time
 import weakref
 
@@ -1662,8 +1663,12 @@ class CellGrid:
     @property
     def threads(self) -> int:
         """Threads a planned sweep of this grid uses: 2 from :attr:`THREAD_MIN_N` particles
-        on where :func:`sweep_threads` allows two, else 1."""
+        on where :func:`sweep_threads` allows two and the packing runs in the main thread,
+        else 1 (a packing run in a thread of its own, as a dask worker runs it, is one of
+        several already)."""
         if self.n_particles < self.THREAD_MIN_N:
+            return 1
+        if threading.current_thread() is not threading.main_thread():
             return 1
         return min(2, sweep_threads())
 
