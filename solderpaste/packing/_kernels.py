@@ -389,17 +389,17 @@ def _collect(s, x, y, z, reach, extra, parts, grid, box, periodic, bufs):
 
 # -- lists ----------------------------------------------------------------------------------------
 @njit(cache=True, inline="always")
-def _build_lists_body(parts, grid, box, periodic, bufs, half_skin, slack, lists):
-    """Verlet lists (slots, in increasing id) with ``slack`` spare entries each: every ``j``
-    with ``l < (r_i + r_j)(1 + half_skin)``. Returns the entries used, or -1 if ``nbr`` is too
-    short."""
+def _build_lists_body(lo, hi, parts, grid, box, periodic, bufs, half_skin, slack, lists, nbr):
+    """Verlet lists (slots, in increasing id) with ``slack`` spare entries each for the slots
+    ``lo .. hi-1``: every ``j`` with ``l < (r_i + r_j)(1 + half_skin)``, written into ``nbr``
+    from its start (``nbr_start`` counted from there). Returns the entries used, or -1 if
+    ``nbr`` is too short."""
     pos, rad, ids, where = parts
     cand, ov_id, ov_v, order = bufs
-    nbr_start, nbr_len, nbr, x_list, mode, marked = lists
-    n = rad.shape[0]
+    nbr_start, nbr_len, x_list, mode = lists[0], lists[1], lists[3], lists[4]
     r_top = grid[0].max()
     p = 0
-    for s in range(n):
+    for s in range(lo, hi):
         r = rad[s]
         m = _collect(s, pos[s, 0], pos[s, 1], pos[s, 2], r, half_skin * (r + r_top), parts,
                      grid, box, periodic, bufs)
@@ -419,17 +419,31 @@ def _build_lists_body(parts, grid, box, periodic, bufs, half_skin, slack, lists)
         x_list[s, 1] = pos[s, 1]
         x_list[s, 2] = pos[s, 2]
         mode[s] = LISTED
-    nbr_start[n] = p
-    marked[0] = 0
     return p
 
 
-@njit(cache=True)
-def _build_lists(parts, grid, box, periodic, bufs, half_skin, slack, lists):
+@njit(cache=True, nogil=True)
+def _build_lists(lo, hi, parts, grid, box, periodic, bufs, half_skin, slack, lists, nbr):
     # compiled apart for walls and for a periodic box (see _image)
     if periodic:
-        return _build_lists_body(parts, grid, box, True, bufs, half_skin, slack, lists)
-    return _build_lists_body(parts, grid, box, False, bufs, half_skin, slack, lists)
+        return _build_lists_body(lo, hi, parts, grid, box, True, bufs, half_skin, slack,
+                                 lists, nbr)
+    return _build_lists_body(lo, hi, parts, grid, box, False, bufs, half_skin, slack, lists,
+                             nbr)
+
+
+@njit(cache=True)
+def _join_lists(nbr_start, nbr, half, n, used, tail, tail_used):
+    """Put the second part's lists (``tail``, counted from its start) behind the first
+    part's ``used`` entries; False if ``nbr`` is too short."""
+    if used + tail_used > nbr.shape[0]:
+        return False
+    for q in range(tail_used):
+        nbr[used + q] = tail[q]
+    for s in range(half, n):
+        nbr_start[s] += used
+    nbr_start[n] = used + tail_used
+    return True
 
 
 @njit(cache=True)
@@ -1536,6 +1550,7 @@ class CellGrid:
         self._n0 = n  # the particles of its first part
         self._epoch = 0  # planned sweeps run (the marks of the particles done)
         self._executor = None  # the thread of a plan's second part
+        self._bufs2 = None  # that thread's scratch, where it makes lists
         self._part = np.empty(n)  # per particle, by id (measure)
         self._flag = np.empty(n, np.int8)  # per particle, by id (grow)
         self.rebuild()
@@ -1572,14 +1587,34 @@ class CellGrid:
         self._plan_for = None
 
     def _build_lists(self) -> None:
+        n = self.n_particles
+        two = self.threads == 2
         while True:
-            p = _build_lists(self._parts, self._grid, self.box, self.periodic, self._bufs,
-                             self.half_skin, self.LIST_SLACK, self._lists)
-            if p >= 0:
+            nbr = self._lists[2]
+            args = (self._parts, self._grid, self.box, self.periodic)
+            rest = (self.half_skin, self.LIST_SLACK, self._lists)
+            if two:  # each half in a thread, the second into a list of its own, then joined
+                half = n // 2
+                if self._bufs2 is None or self._bufs2[0].size != n:
+                    self._bufs2 = tuple(np.empty_like(b) for b in self._bufs)
+                tail = np.empty(nbr.size // 2 + 16, np.int32)
+                future = self._pool().submit(_build_lists, half, n, *args, self._bufs2, *rest,
+                                             tail)
+                used = _build_lists(0, half, *args, self._bufs, *rest, nbr)
+                tail_used = future.result()
+                ok = used >= 0 and tail_used >= 0 and _join_lists(
+                    self._lists[0], nbr, half, n, used, tail, tail_used)
+            else:
+                used = _build_lists(0, n, *args, self._bufs, *rest, nbr)
+                ok = used >= 0
+                if ok:
+                    self._lists[0][n] = used
+            if ok:
                 break
             old = self._lists
             self._lists = (old[0], old[1], np.empty(2 * old[2].size, np.int32), old[3],
                            old[4], old[5])
+        self._lists[5][0] = 0  # none marked
         self.lists = True
         self.list_builds += 1
         self._plan_for = None
