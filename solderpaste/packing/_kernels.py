@@ -745,7 +745,7 @@ def _drifted(s, pos, rad, x_list, mode, box0, box1, box2, periodic, limit):
 
 @njit(cache=True, inline="always")
 def _relist_drifted_body(parts, grid, box, periodic, bufs, half_skin, lists, mark_extra, limit,
-                    most):
+                         most):
     """Re-list every listed slot farther than ``limit`` radii from its list position (in slot
     order: only the lists change, not the packing) and return how many; but if there are
     more than ``most``, none, and return ``-how many`` (all the lists are cheaper made anew
@@ -1105,7 +1105,7 @@ def _finish_parts(pos, grid, stats, work, n0, status):
 
 @njit(cache=True, inline="always")
 def _displace_body(new_pos, parts, grid, box, periodic, bufs, half_skin, use_lists, lists,
-              mark_extra):
+                   mark_extra):
     """Move every slot to ``new_pos`` (slot order), keeping cells and lists true. Returns
     False if a cell overflowed (the caller rebuilds)."""
     pos, rad = parts[0], parts[1]
@@ -1188,38 +1188,45 @@ def _measure(parts, grid, box, periodic, bufs, stats, part):
 
 # -- the Appendix 1 'grow' step -----------------------------------------------------------------
 @njit(cache=True, inline="always")
-def _grow_screen_body(parts, grid, box, periodic, bufs, max_contacts, wall_margin, use_lists,
-                 lists, flag):
+def _grow_contacts(s, x, y, z, r, parts, grid, box, periodic, bufs, wall_margin, use_lists,
+                   lists):
+    """The overlaps 'grow' counts for slot ``s`` at ``(x, y, z)`` with radius ``r`` (from its
+    list where it is listed, else from the cells), or -1 for a particle within
+    ``wall_margin`` radii of a wall, which does not grow."""
+    if not periodic:
+        lim = wall_margin * r
+        if x < lim or y < lim or z < lim or x > box[0] - lim or y > box[1] - lim \
+                or z > box[2] - lim:
+            return -1
+    if not (use_lists and lists[4][s] == LISTED):
+        return _collect(s, x, y, z, r, 0.0, parts, grid, box, periodic, bufs)
+    pos, rad = parts[0], parts[1]
+    nbr_start, nbr_len, nbr = lists[0], lists[1], lists[2]
+    contact = 0
+    a = nbr_start[s]
+    for q in range(a, a + nbr_len[s]):
+        c = nbr[q]
+        dx = _image(x - pos[c, 0], box[0], periodic)
+        dy = _image(y - pos[c, 1], box[1], periodic)
+        dz = _image(z - pos[c, 2], box[2], periodic)
+        if math.sqrt(dx * dx + dy * dy + dz * dz) < r + rad[c]:
+            contact += 1
+    return contact
+
+
+@njit(cache=True, inline="always")
+def _grow_screen_body(parts, grid, box, periodic, bufs, max_contacts, wall_margin,
+                      use_lists, lists, flag):
     """``flag[id]`` = 1 for the particles that 'grow' must look at, as the packing is now:
     away from the walls, with at most ``max_contacts`` overlaps. In slot (spatial) order."""
     pos, rad, ids = parts[0], parts[1], parts[2]
-    nbr_start, nbr_len, nbr, mode = lists[0], lists[1], lists[2], lists[4]
     n = rad.shape[0]
     for s in range(n):
         flag[ids[s]] = 0
-        r = rad[s]
-        x = pos[s, 0]
-        y = pos[s, 1]
-        z = pos[s, 2]
-        if not periodic:
-            lim = wall_margin * r
-            if x < lim or y < lim or z < lim or x > box[0] - lim or y > box[1] - lim \
-                    or z > box[2] - lim:
-                continue
         # The count of _grow, the same way.
-        if use_lists and mode[s] == LISTED:
-            contact = 0
-            a = nbr_start[s]
-            for q in range(a, a + nbr_len[s]):
-                c = nbr[q]
-                dx = _image(x - pos[c, 0], box[0], periodic)
-                dy = _image(y - pos[c, 1], box[1], periodic)
-                dz = _image(z - pos[c, 2], box[2], periodic)
-                if math.sqrt(dx * dx + dy * dy + dz * dz) < r + rad[c]:
-                    contact += 1
-        else:
-            contact = _collect(s, x, y, z, r, 0.0, parts, grid, box, periodic, bufs)
-        if contact <= max_contacts:
+        contact = _grow_contacts(s, pos[s, 0], pos[s, 1], pos[s, 2], rad[s], parts, grid, box,
+                                 periodic, bufs, wall_margin, use_lists, lists)
+        if 0 <= contact <= max_contacts:
             flag[ids[s]] = 1
 
 
@@ -1245,8 +1252,8 @@ def _flag_near(x, y, z, reach, grid, periodic, bufs, ids, flag):
 
 @njit(cache=True, inline="always")
 def _grow_body(start, order_ids, parts, grid, box, periodic, bufs, caps, search, divisor,
-          max_contacts, wall_margin, clip_gaps, sorted_insert, out, half_skin, use_lists,
-          lists, mark_extra, flag):
+               max_contacts, wall_margin, clip_gaps, sorted_insert, out, half_skin, use_lists,
+               lists, mark_extra, flag):
     """Appendix 1 ``grow``: enlarge each particle with at most ``max_contacts`` overlaps by the
     sum of its four smallest gaps (capped by ``caps`` r) over ``divisor``, then relocate it.
 
@@ -1272,25 +1279,10 @@ def _grow_body(start, order_ids, parts, grid, box, periodic, bufs, caps, search,
         x = pos[s, 0]
         y = pos[s, 1]
         z = pos[s, 2]
-        if not periodic:
-            lim = wall_margin * r
-            if x < lim or y < lim or z < lim or x > box[0] - lim or y > box[1] - lim \
-                    or z > box[2] - lim:
-                continue
         # Count the overlaps first, the cheap way: most particles have more than a few.
-        if use_lists and mode[s] == LISTED:
-            contact = 0
-            a = nbr_start[s]
-            for q in range(a, a + nbr_len[s]):
-                c = nbr[q]
-                dx = _image(x - pos[c, 0], box[0], periodic)
-                dy = _image(y - pos[c, 1], box[1], periodic)
-                dz = _image(z - pos[c, 2], box[2], periodic)
-                if math.sqrt(dx * dx + dy * dy + dz * dz) < r + rad[c]:
-                    contact += 1
-        else:
-            contact = _collect(s, x, y, z, r, 0.0, parts, grid, box, periodic, bufs)
-        if contact > max_contacts:
+        contact = _grow_contacts(s, x, y, z, r, parts, grid, box, periodic, bufs, wall_margin,
+                                 use_lists, lists)
+        if contact < 0 or contact > max_contacts:
             continue
         # Neighbours within (search - 1) r of touching: gaps below the caps.
         m = _collect(s, x, y, z, r, (search - 1.0) * r, parts, grid, box, periodic, bufs)
@@ -1343,21 +1335,9 @@ def _grow_body(start, order_ids, parts, grid, box, periodic, bufs, caps, search,
         k = level_of[s]
         if r_new > lvl_rmax[k]:
             lvl_rmax[k] = r_new  # searches reach further until the next rebuild
-        m = _collect(s, x, y, z, r_new, 0.0, parts, grid, box, periodic, bufs)
-        _sort_by_id(ov_id, m, order)
-        sx = 0.0
-        sy = 0.0
-        sz = 0.0
-        moved = 0
-        for q in range(m):
-            v = order[q]
-            d = ov_v[v, 3]
-            if d > 0.0:
-                g = (ov_v[v, 4] - d) / d
-                sx += ov_v[v, 0] * g
-                sy += ov_v[v, 1] * g
-                sz += ov_v[v, 2] * g
-                moved += 1
+        # Relocated with its new radius, as a sweep relocates it (5.19), (5.20).
+        sx, sy, sz, _, _, _, moved = _cell_sums(s, x, y, z, r_new, 0.0, parts, grid, box,
+                                                periodic, bufs)
         # Who overlapped it before, or may overlap it now, must be looked at again.
         _flag_near(x, y, z, r, grid, periodic, bufs, ids, flag)
         if moved > 0:
