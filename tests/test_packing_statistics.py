@@ -121,6 +121,15 @@ def test_sphere_box_volume_near_edges_and_corners_matches_quadrature(centre, rad
     assert got == pytest.approx(want, rel=1e-7, abs=1e-10 * SPHERE * radius ** 3)
 
 
+def test_disc_rectangle_area_where_a_chord_runs_near_the_disc_edge():
+    # Found by the property test below: an edge 6e-8 from the disc's centre line and another
+    # tangent to it; the arcsine form lost half its digits there (3e-9 off). The value is
+    # mpmath's, at 40 digits.
+    got = float(st.disc_rectangle_area(1.5, 0.0, 1.5, 0.0, 1.0, -5.960464477539063e-08,
+                                       1.0 - 5.960464477539063e-08))
+    assert got == pytest.approx(0.879960630397231411, rel=1e-14)
+
+
 def quad_disc_rectangle(cy, cz, radius, y0, y1, z0, z1):
     """Independent reference: the chord length inside [z0, z1] integrated over y, with
     y = cy + R sin(t) so that the square-root ends of the chord are smooth in t."""

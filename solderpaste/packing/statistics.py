@@ -93,13 +93,17 @@ def powder_packing_density(radii, state: PackingState) -> float:
 
 
 # -- exact volume of spheres inside a box ---------------------------------------------------------
-def _half_chord_integral(t, radius):
-    """``F(t) = int_0^t sqrt(R^2 - y^2) dy`` for ``|t| <= R``."""
-    t = np.clip(t, -radius, radius)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ratio = np.where(radius > 0, t / np.where(radius > 0, radius, 1.0), 0.0)
-    return 0.5 * (t * np.sqrt(np.maximum(radius * radius - t * t, 0.0))
-                  + radius * radius * np.arcsin(np.clip(ratio, -1.0, 1.0)))
+def _half_chord(t, radius):
+    """``sqrt(R^2 - t^2)`` for ``|t| <= R``, factored so that it keeps its digits near
+    ``|t| = R``."""
+    return np.sqrt(np.maximum((radius - t) * (radius + t), 0.0))
+
+
+def _half_chord_integral(t, h, radius):
+    """``F(t) = int_0^t sqrt(R^2 - y^2) dy`` for ``|t| <= R``, given the half chord ``h`` at
+    ``t``: in angle form, ``atan2(t, h)``, which stays accurate where ``arcsin(t / R)`` near
+    ``+-1`` would lose half its digits (a chord through ``z = b`` near the disc's edge)."""
+    return 0.5 * (t * h + radius * radius * np.arctan2(t, h))
 
 
 def _quadrant_area(a, b, radius):
@@ -107,12 +111,17 @@ def _quadrant_area(a, b, radius):
     R = radius
     a = np.clip(a, -R, R)
     b = np.clip(b, -R, R)
-    s = np.sqrt(np.maximum(R * R - b * b, 0.0))
+    hb = np.abs(b)  # the half chord at y = +-s, where the line z = b meets the circle
+    s = _half_chord(b, R)
+    ha = _half_chord(a, R)
     F = _half_chord_integral
     mid = np.clip(a, -s, s)
-    middle = b * (mid + s) + F(mid, R) - F(-s, R)  # int_{-s}^{mid} (b + h)
-    lower = 2.0 * (F(np.minimum(a, -s), R) - F(-R, R))  # int_{-R}^{min(a,-s)} 2h, b >= 0
-    upper = 2.0 * (F(np.maximum(a, s), R) - F(s, R))  # int_{s}^{max(a,s)} 2h, b >= 0
+    h_mid = np.where(np.abs(a) >= s, hb, ha)
+    middle = b * (mid + s) + F(mid, h_mid, R) - F(-s, hb, R)  # int_{-s}^{mid} (b + h)
+    lower = 2.0 * (F(np.minimum(a, -s), np.where(a < -s, ha, hb), R)
+                   - F(-R, 0.0, R))  # int_{-R}^{min(a,-s)} 2h, b >= 0
+    upper = 2.0 * (F(np.maximum(a, s), np.where(a > s, ha, hb), R)
+                   - F(s, hb, R))  # int_{s}^{max(a,s)} 2h, b >= 0
     return np.where(b >= 0.0, lower + middle + upper, middle)
 
 
