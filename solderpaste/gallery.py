@@ -6,7 +6,8 @@ runs with full settings by default; with the environment variable ``SOLDERPASTE_
 grid points) so the whole gallery stays within a few minutes. :func:`pick` chooses between
 the two, and :func:`compare` prints the thesis' value beside ours with a plain verdict.
 
-This module imports only the standard library; it is not needed by any study.
+This module imports only the standard library (numpy and matplotlib where it draws); it is
+not needed by any study.
 
 Examples
 --------
@@ -25,7 +26,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import TypeVar
 
-__all__ = ["QUICK_VARIABLE", "Comparison", "compare", "pick", "quick"]
+__all__ = ["QUICK_VARIABLE", "Comparison", "compare", "packing_views", "pick", "quick"]
 
 #: The environment variable that selects the quick settings.
 QUICK_VARIABLE = "SOLDERPASTE_QUICK"
@@ -169,3 +170,50 @@ def compare(rows: Iterable[Comparison], *, title: str = "", echo: bool = True) -
     if echo:
         print(text)
     return text
+
+
+def packing_views(centre, radius, box, *, shade: str = "0.75"):
+    """The two views of a packing the chapter 5 pages draw: every particle as a dot in the
+    box (area growing with its radius, coloured by height), and the circles the middle plane
+    ``z = H/2`` cuts, in the box's outline.
+
+    Parameters
+    ----------
+    centre : array_like, shape (N, 3)
+        Particle centres, in the units of ``radius`` (mean radii on the pages).
+    radius : array_like, shape (N,)
+        Particle radii.
+    box : array_like, shape (3,)
+        Box lengths ``L, W, H``.
+    shade : str
+        Grey level of the cut circles.
+
+    Returns
+    -------
+    fig, ax3, ax2, cut_radius
+        The figure, its 3-D and 2-D axes (for their titles) and the radii of the cut circles.
+    """
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from matplotlib.patches import Circle, Rectangle
+
+    centre, radius, box = np.asarray(centre), np.asarray(radius), np.asarray(box)
+    fig = plt.figure(figsize=(12, 5.6))
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    ax3.scatter(*centre.T, s=6 * radius ** 2, c=centre[:, 2], cmap="viridis", linewidths=0)
+    ax3.set_box_aspect(tuple(box))  # a copy: matplotlib scales the array in place
+    for axis in "xyz":
+        getattr(ax3, f"set_{axis}label")(f"{axis} [mean radii]")
+    ax2 = fig.add_subplot(1, 2, 2)
+    d = centre[:, 2] - box[2] / 2.0
+    cut = np.abs(d) < radius
+    cut_radius = np.sqrt(radius[cut] ** 2 - d[cut] ** 2)
+    for (x, y, _), r in zip(centre[cut], cut_radius):
+        ax2.add_patch(Circle((x, y), r, facecolor=shade, edgecolor="0.2", linewidth=0.5))
+    ax2.add_patch(Rectangle((0, 0), box[0], box[1], fill=False, edgecolor="k"))
+    ax2.set_xlim(-0.02 * box[0], 1.02 * box[0])
+    ax2.set_ylim(-0.02 * box[1], 1.02 * box[1])
+    ax2.set_aspect("equal")
+    ax2.set_xlabel("x [mean radii]")
+    ax2.set_ylabel("y [mean radii]")
+    return fig, ax3, ax2, cut_radius

@@ -1475,20 +1475,21 @@ class CellGrid:
     CELL_ROOM = 4
     CELL_ROOM_FRACTION = 0.5
     #: Sweeps of at least this many particles run in the memory-friendly order where they
-    #: may (see :func:`_sweep_part`); below, the data are near enough in the caches for the
-    #: plans not to pay in one thread...
+    #: may (see :func:`_sweep_part`) in one thread; below, the data are near enough in the
+    #: caches for the plans not to pay...
     SCHEDULE_MIN_N = 50_000
-    #: ... and from this many on in two threads where :func:`sweep_threads` allows (the
-    #: planned order then shares the work: each thread sweeps half the box).
+    #: ... (and from THREAD_MIN_N on in two threads), if no move of the last sweep was longer
+    #: than a quarter of the list budget, after re-listing the particles that drifted beyond
+    #: this fraction of their budget (beyond the smaller fraction when a new plan is made).
+    SCHEDULE_DRIFT = 0.75
+    SCHEDULE_PLAN_DRIFT = 0.4
+    #: Planned sweeps run in two threads from this many particles on, where
+    #: :func:`sweep_threads` allows: each thread sweeps half the box (measured at 3000 and
+    #: 8000 particles, two threads lost to their own overhead; at 2x10^4 they gained).
     THREAD_MIN_N = 10_000
     #: The axis the two halves are cut across (None: the box's longest side; at 2x10^4 in a
     #: cube the axis made no measurable difference).
     SPLIT_AXIS = None
-    #: ... if no move of the last sweep was longer than a quarter of the list budget,
-    #: ... after re-listing the particles that drifted beyond this fraction of their budget
-    #: (beyond the smaller fraction when a new plan is made).
-    SCHEDULE_DRIFT = 0.75
-    SCHEDULE_PLAN_DRIFT = 0.4
     #: From this many particles on, the cells are laid out along a Z-order curve (for the
     #: planned sweeps), below in rows (a random-order sweep finds a particle's neighbours
     #: in fewer runs of memory).

@@ -21,12 +21,10 @@ particles (a few seconds); quick settings: 500 particles, :math:`d\epsilon = 10^
 
 # %%
 # The scene: one ``packing`` of the thesis' powder, radii in the thesis' unit (mean 1).
-import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.patches import Circle, Rectangle
 
 import solderpaste
-from solderpaste.gallery import Comparison, compare, pick
+from solderpaste.gallery import Comparison, compare, packing_views, pick
 
 ds = solderpaste.run({
     "study": "packing",
@@ -46,30 +44,11 @@ ds = solderpaste.run({
 # area grows with its radius, coloured by its height; in 2-D the circles cut by the middle
 # plane.
 centre, radius, box = ds["centre"].values, ds["radius"].values, ds["box"].values
-fig = plt.figure(figsize=(12, 5.6))
-ax3 = fig.add_subplot(1, 2, 1, projection="3d")
-ax3.scatter(*centre.T, s=6 * radius ** 2, c=centre[:, 2], cmap="viridis", depthshade=True,
-            linewidths=0)
-ax3.set_box_aspect(tuple(box))  # a copy: matplotlib scales the array in place
-for axis, name in zip("xyz", ("x", "y", "z")):
-    getattr(ax3, f"set_{axis}label")(f"{name} [mean radii]")
+fig, ax3, ax2, cut_radius = packing_views(centre, radius, box)
 ax3.set_title(f"{radius.size} particles in the walled cube", fontsize=9)
-
-ax2 = fig.add_subplot(1, 2, 2)
-d = centre[:, 2] - box[2] / 2.0
-cut = np.abs(d) < radius
-cut_radius = np.sqrt(radius[cut] ** 2 - d[cut] ** 2)
-for (x, y, _), r in zip(centre[cut], cut_radius):
-    ax2.add_patch(Circle((x, y), r, facecolor="0.75", edgecolor="0.2", linewidth=0.5))
-ax2.add_patch(Rectangle((0, 0), box[0], box[1], fill=False, edgecolor="k"))
-ax2.set_xlim(-0.02 * box[0], 1.02 * box[0])
-ax2.set_ylim(-0.02 * box[1], 1.02 * box[1])
-ax2.set_aspect("equal")
-ax2.set_xlabel("x [mean radii]")
-ax2.set_ylabel("y [mean radii]")
 area_fraction = float(np.pi * np.sum(cut_radius ** 2) / (box[0] * box[1]))
 rho = float(ds["packing_density"])
-ax2.set_title(f"cross-section z = H/2: {int(cut.sum())} circles, area fraction "
+ax2.set_title(f"cross-section z = H/2: {cut_radius.size} circles, area fraction "
               f"{area_fraction:.3f}; packing density {rho:.4f}", fontsize=9)
 fig.tight_layout()
 

@@ -25,13 +25,11 @@ seeds of 3000 particles (one to two minutes); quick settings: 500 particles, two
 # %%
 # The scene: a ``microstructure`` study of the thesis' powder at :math:`\phi = 0.5` over
 # ten seeds. The particle variables are those of the first paste.
-import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.patches import Circle, Rectangle
 from scipy.spatial import cKDTree
 
 import solderpaste
-from solderpaste.gallery import Comparison, compare, pick
+from solderpaste.gallery import Comparison, compare, packing_views, pick
 from solderpaste.plot import draw
 
 n, seeds = pick(3000, quick=500), pick(10, quick=2)
@@ -54,25 +52,9 @@ ds = solderpaste.run({
 # The two views of the first paste: every particle as a dot in the box (area growing with
 # the radius, coloured by height) and the circles cut by the middle plane :math:`z = H/2`.
 centre, radius, box = ds["centre"].values, ds["radius"].values, ds["box"].values
-fig = plt.figure(figsize=(12, 5.6))
-ax3 = fig.add_subplot(1, 2, 1, projection="3d")
-ax3.scatter(*centre.T, s=6 * radius ** 2, c=centre[:, 2], cmap="viridis", linewidths=0)
-ax3.set_box_aspect(tuple(box))  # a copy: matplotlib scales the array in place
-for axis in "xyz":
-    getattr(ax3, f"set_{axis}label")(f"{axis} [mean radii]")
+fig, ax3, ax2, cut_radius = packing_views(centre, radius, box, shade="0.7")
 ax3.set_title(f"{radius.size} particles, solid fraction 0.5", fontsize=9)
-ax2 = fig.add_subplot(1, 2, 2)
-d = centre[:, 2] - box[2] / 2.0
-cut = np.abs(d) < radius
-for (x, y, _), r in zip(centre[cut], np.sqrt(radius[cut] ** 2 - d[cut] ** 2)):
-    ax2.add_patch(Circle((x, y), r, facecolor="0.7", edgecolor="0.2", linewidth=0.5))
-ax2.add_patch(Rectangle((0, 0), box[0], box[1], fill=False, edgecolor="k"))
-ax2.set_xlim(-0.02 * box[0], 1.02 * box[0])
-ax2.set_ylim(-0.02 * box[1], 1.02 * box[1])
-ax2.set_aspect("equal")
-ax2.set_xlabel("x [mean radii]")
-ax2.set_ylabel("y [mean radii]")
-ax2.set_title(f"central cross-section: {int(cut.sum())} particles cut", fontsize=9)
+ax2.set_title(f"central cross-section: {cut_radius.size} particles cut", fontsize=9)
 fig.tight_layout()
 
 # %%
