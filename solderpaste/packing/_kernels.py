@@ -93,6 +93,30 @@ from numba.extending import intrinsic
 __all__ = ["CellGrid", "MAX_LEVELS", "sweep_threads"]
 
 
+def _borrowing_options() -> dict:
+    """numba options of the kernels that allocate nothing: compiled without the runtime's
+    reference counts (numba's ``_nrt=False``) where this numba has the option.
+
+    Every kernel here only borrows the arrays it is given. Compiled with reference counts, a
+    kernel that takes arrays (or tuples of them) increments and decrements each one's count
+    on every call, and inside loops wherever the compiler's pruning cannot pair them: atomic
+    instructions, each a barrier to the memory accesses around it. They took a quarter of a
+    sweep that searches the cells and nine tenths of 'grow''s screen."""
+    try:
+        from numba.core.cpu import CPUTargetOptions
+    except ImportError:  # pragma: no cover - another numba layout
+        return {}
+    return {"_nrt": False} if hasattr(CPUTargetOptions, "_nrt") else {}
+
+
+#: The decorator of every kernel that allocates no array (see :func:`_borrowing_options`);
+#: the few that allocate (:func:`_build`, :func:`_plan_parts`) keep plain ``njit``. Inlined
+#: helpers (``inline="always"``) take the setting of the kernel they are inlined into.
+kernel = njit(cache=True, **_borrowing_options())
+#: The same, releasing the GIL (the kernels a second thread runs).
+kernel_nogil = njit(cache=True, nogil=True, **_borrowing_options())
+
+
 def sweep_threads() -> int:
     """Threads a large packing's planned sweeps may use: ``SOLDERPASTE_THREADS`` where set
     (1 turns the second thread off; the packing is the same to the bit either way), else
@@ -213,7 +237,7 @@ def _build(pos, rad, box, max_levels, room, room_fraction, morton):
     return perm, new_level, new_cell, members, counts, lvl_rmax, lvl_inv, lvl_n, lvl_off
 
 
-@njit(cache=True)
+@kernel
 def _morton(ix, iy, iz):
     """The Z-order key of a cell: the bits of its three indices (each below 2^20)
     interleaved."""
@@ -225,7 +249,7 @@ def _morton(ix, iy, iz):
     return key
 
 
-@njit(cache=True)
+@kernel
 def _cell_index(k, x, y, z, lvl_inv, lvl_n, lvl_off):
     # x * (1/w) is monotone in x like x / w, which is all the searches need, and cheaper.
     ix = int(math.floor(x * lvl_inv[k, 0]))
@@ -273,7 +297,7 @@ def _gather_body(x, y, z, reach, grid, periodic, cand):
     return nc
 
 
-@njit(cache=True)
+@kernel
 def _gather(x, y, z, reach, grid, periodic, cand):
     # compiled apart for walls and for a periodic box (see _image)
     if periodic:
@@ -302,7 +326,7 @@ def _place(x, r, length, periodic):
     return min(max(x, r), length - r)
 
 
-@njit(cache=True)
+@kernel
 def _move_to_cell(s, new, cell_of, members, counts):
     """Move slot ``s`` to cell ``new``; False (nothing changed) if that cell is full and the
     grid must be rebuilt."""
@@ -322,16 +346,38 @@ def _move_to_cell(s, new, cell_of, members, counts):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _sift_down(key, order, top, end):
+    """Restore the max-heap of ``order[:end]`` by ``key`` below ``top``."""
+    v = order[top]
+    k = key[v]
+    while True:
+        child = 2 * top + 1
+        if child >= end:
+            break
+        if child + 1 < end and key[order[child + 1]] > key[order[child]]:
+            child += 1
+        if key[order[child]] <= k:
+            break
+        order[top] = order[child]
+        top = child
+    order[top] = v
+
+
+@kernel
 def _sort_by_id(ov_id, m, order):
-    """``order[:m]`` = the indices 0..m-1 sorted by ``ov_id`` (ids are distinct)."""
-    if m > 32:
-        srt = np.argsort(ov_id[:m])
-        for q in range(m):
-            order[q] = srt[q]
-        return
+    """``order[:m]`` = the indices 0..m-1 sorted by ``ov_id`` (ids are distinct): by
+    insertion up to 32, by a heap sort in place beyond (a large particle among many small
+    ones), allocating nothing."""
     for q in range(m):
         order[q] = q
+    if m > 32:
+        for top in range(m // 2 - 1, -1, -1):
+            _sift_down(ov_id, order, top, m)
+        for end in range(m - 1, 0, -1):
+            order[0], order[end] = order[end], order[0]
+            _sift_down(ov_id, order, 0, end)
+        return
     for q in range(1, m):
         v = order[q]
         key = ov_id[v]
@@ -379,7 +425,7 @@ def _collect_body(s, x, y, z, reach, extra, parts, grid, box, periodic, bufs):
     return m
 
 
-@njit(cache=True)
+@kernel
 def _collect(s, x, y, z, reach, extra, parts, grid, box, periodic, bufs):
     # compiled apart for walls and for a periodic box (see _image)
     if periodic:
@@ -422,7 +468,7 @@ def _build_lists_body(lo, hi, parts, grid, box, periodic, bufs, half_skin, slack
     return p
 
 
-@njit(cache=True, nogil=True)
+@kernel_nogil
 def _build_lists(lo, hi, parts, grid, box, periodic, bufs, half_skin, slack, lists, nbr):
     # compiled apart for walls and for a periodic box (see _image)
     if periodic:
@@ -432,7 +478,7 @@ def _build_lists(lo, hi, parts, grid, box, periodic, bufs, half_skin, slack, lis
                              nbr)
 
 
-@njit(cache=True)
+@kernel
 def _join_lists(nbr_start, nbr, half, n, used, tail, tail_used):
     """Put the second part's lists (``tail``, counted from its start) behind the first
     part's ``used`` entries; False if ``nbr`` is too short."""
@@ -446,7 +492,7 @@ def _join_lists(nbr_start, nbr, half, n, used, tail, tail_used):
     return True
 
 
-@njit(cache=True)
+@kernel
 def _mark(x, y, z, reach, grid, periodic, bufs, lists):
     """Every listed particle that may come within reach of ``(x, y, z)`` searches the cells."""
     cand = bufs[0]
@@ -459,7 +505,7 @@ def _mark(x, y, z, reach, grid, periodic, bufs, lists):
             marked[0] += 1
 
 
-@njit(cache=True)
+@kernel
 def _escape(s, reach, parts, grid, periodic, bufs, lists):
     pos = parts[0]
     mode, marked = lists[4], lists[5]
@@ -469,7 +515,7 @@ def _escape(s, reach, parts, grid, periodic, bufs, lists):
     _mark(pos[s, 0], pos[s, 1], pos[s, 2], reach, grid, periodic, bufs, lists)
 
 
-@njit(cache=True)
+@kernel
 def _insert(j, s, sid, ids, lists):
     """Put slot ``s`` (id ``sid``) into the list of ``j``, in id order; False if it is full."""
     nbr_start, nbr_len, nbr = lists[0], lists[1], lists[2]
@@ -492,7 +538,7 @@ def _insert(j, s, sid, ids, lists):
     return True
 
 
-@njit(cache=True)
+@kernel
 def _remove(j, s, lists):
     """Take slot ``s`` out of the list of ``j`` (the order of the others kept)."""
     nbr_start, nbr_len, nbr = lists[0], lists[1], lists[2]
@@ -506,7 +552,7 @@ def _remove(j, s, lists):
             return
 
 
-@njit(cache=True)
+@kernel
 def _relist(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra):
     """Make the list of slot ``s`` anew where it is and put it into its neighbours' lists;
     escape where that does not fit."""
@@ -546,7 +592,7 @@ def _relist(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra):
                 marked[0] += 1
 
 
-@njit(cache=True)
+@kernel
 def _repair(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra):
     """Slot ``s`` moved beyond its list budget or changed radius: re-list it, or escape."""
     rad = parts[1]
@@ -561,7 +607,7 @@ def _repair(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra):
               lists)
 
 
-@njit(cache=True)
+@kernel
 def _cell_sums(s, x, y, z, r, worst, parts, grid, box, periodic, bufs):
     """The sums of a relocation (5.19), (5.20) over the particles that slot ``s`` at
     ``(x, y, z)`` overlaps, found in the cells and taken in increasing id: ``(sx, sy, sz,
@@ -641,7 +687,7 @@ def _keep(stats, a, b, c, d, e):
 
 
 # -- the relocation sweep (5.19), (5.20) ---------------------------------------------------------
-@njit(cache=True)
+@kernel
 def _sweep(start, order_slots, parts, grid, box, periodic, bufs, stats, half_skin, use_lists,
            lists, mark_extra):
     """One Gauss-Seidel sweep (see :func:`_sweep_body`), compiled apart for walls and for a
@@ -768,7 +814,7 @@ def _relist_drifted_body(parts, grid, box, periodic, bufs, half_skin, lists, mar
     return count
 
 
-@njit(cache=True)
+@kernel
 def _relist_drifted(parts, grid, box, periodic, bufs, half_skin, lists, mark_extra, limit, most):
     # compiled apart for walls and for a periodic box (see _image)
     if periodic:
@@ -822,7 +868,7 @@ def _store_release(typingctx, ary, i, value):
     return types.none(ary, i, value), codegen
 
 
-@njit(cache=True)
+@kernel
 def _plan_ready(s, rank, done, nbr_start, nbr_len, nbr):
     """Whether every particle of the list of ``s`` that comes before it in the sweep order
     is in the plan."""
@@ -834,7 +880,7 @@ def _plan_ready(s, rank, done, nbr_start, nbr_len, nbr):
     return True
 
 
-@njit(cache=True)
+@kernel
 def _plan_take(h, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top, base, front):
     """The next particle of part ``h`` that is ready for the plan: one its scan released
     (``stack``), else the next of its own in slot order whose predecessors are in; -1 when
@@ -855,7 +901,7 @@ def _plan_take(h, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top, b
             return s
 
 
-@njit(cache=True)
+@kernel
 def _plan_commit(s, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top, front,
                  plan, filled):
     """Put ``s`` into the plan of its part, and release onto its part's stack each later
@@ -876,14 +922,15 @@ def _plan_commit(s, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top,
             top[hc] += 1
 
 
-@njit(cache=True)
+@kernel
 def _plan_parts(order_slots, nbr_start, nbr_len, nbr, own, rank, npred, done, stack, plan,
-                cross):
+                cross, cursors):
     """An order of execution for a sweep in ``order_slots`` (slots) that gives the sweep's
     result, walks through memory and may be shared by two threads: ``plan`` (slots), the
     particles of part 0 (``own == 0``) first, then those of part 1; returns how many are of
     part 0. ``rank[slot]`` is the place of each in the sweep order, ``cross[slot]`` whether
-    it must wait for a particle of the other part.
+    it must wait for a particle of the other part; ``cursors`` (int, shape (4, 2)) is
+    scratch: each part's start, stack top, plan length and scan position.
 
     Particle ``s`` reads the centres of its list only and writes its own, and the lists are
     symmetric, so two updates commute unless the two particles are in each other's lists.
@@ -914,10 +961,12 @@ def _plan_parts(order_slots, nbr_start, nbr_len, nbr, own, rank, npred, done, st
         npred[s] = k
         cross[s] = other
         n0 += 1 if hs == 0 else 0
-    base = np.array([0, n0])  # each part's plan, and its stack, start here
-    top = base.copy()
-    filled = base.copy()
-    front = np.zeros(2, np.int64)
+    base, top, filled, front = cursors[0], cursors[1], cursors[2], cursors[3]
+    for h in range(2):
+        base[h] = 0 if h == 0 else n0  # each part's plan, and its stack, start here
+        top[h] = base[h]
+        filled[h] = base[h]
+        front[h] = 0
     while True:
         a = _plan_take(0, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top, base,
                        front)
@@ -939,7 +988,7 @@ def _plan_parts(order_slots, nbr_start, nbr_len, nbr, own, rank, npred, done, st
     return n0
 
 
-@njit(cache=True, nogil=True)
+@kernel_nogil
 def _sweep_part(base, lo, hi, parts, grid, box, periodic, stats, half_skin, lists, work,
                 epoch):
     """:func:`_sweep_part_body`, compiled apart for walls and for a periodic box."""
@@ -1069,7 +1118,7 @@ def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin,
     return stop, status
 
 
-@njit(cache=True)
+@kernel
 def _finish_parts(pos, grid, stats, work, n0, status):
     """After both parts of a planned sweep: make their noted cell moves and add the summed
     overlaps up in the sweep order (OK; OVERFLOW if a cell was full: the caller rebuilds),
@@ -1132,7 +1181,7 @@ def _displace_body(new_pos, parts, grid, box, periodic, bufs, half_skin, use_lis
     return True
 
 
-@njit(cache=True)
+@kernel
 def _displace(new_pos, parts, grid, box, periodic, bufs, half_skin, use_lists, lists, mark_extra):
     # compiled apart for walls and for a periodic box (see _image)
     if periodic:
@@ -1178,7 +1227,7 @@ def _measure_body(parts, grid, box, periodic, bufs, stats, part):
     stats[2] = met // 2
 
 
-@njit(cache=True)
+@kernel
 def _measure(parts, grid, box, periodic, bufs, stats, part):
     # compiled apart for walls and for a periodic box (see _image)
     if periodic:
@@ -1230,7 +1279,7 @@ def _grow_screen_body(parts, grid, box, periodic, bufs, max_contacts, wall_margi
             flag[ids[s]] = 1
 
 
-@njit(cache=True)
+@kernel
 def _grow_screen(parts, grid, box, periodic, bufs, max_contacts, wall_margin, use_lists, lists,
                  flag):
     # compiled apart for walls and for a periodic box (see _image)
@@ -1241,7 +1290,7 @@ def _grow_screen(parts, grid, box, periodic, bufs, max_contacts, wall_margin, us
                              lists, flag)
 
 
-@njit(cache=True)
+@kernel
 def _flag_near(x, y, z, reach, grid, periodic, bufs, ids, flag):
     """``flag[id]`` = 1 for every particle that may lie within ``reach + r_j`` of a point."""
     cand = bufs[0]
@@ -1363,7 +1412,7 @@ def _grow_body(start, order_ids, parts, grid, box, periodic, bufs, caps, search,
     return n
 
 
-@njit(cache=True)
+@kernel
 def _grow(start, order_ids, parts, grid, box, periodic, bufs, caps, search, divisor, max_contacts,
           wall_margin, clip_gaps, sorted_insert, out, half_skin, use_lists, lists, mark_extra,
           flag):
@@ -1389,7 +1438,7 @@ def _contacts_body(parts, grid, box, periodic, bufs, gap, out):
                                box, periodic, bufs)
 
 
-@njit(cache=True)
+@kernel
 def _contacts(parts, grid, box, periodic, bufs, gap, out):
     # compiled apart for walls and for a periodic box (see _image)
     if periodic:
@@ -1422,7 +1471,7 @@ def _pair_list_body(parts, grid, box, periodic, bufs, extra, out_i, out_j, out_g
     return p
 
 
-@njit(cache=True)
+@kernel
 def _pair_list(parts, grid, box, periodic, bufs, extra, out_i, out_j, out_gap):
     # compiled apart for walls and for a periodic box (see _image)
     if periodic:
@@ -1717,11 +1766,13 @@ class CellGrid:
             self._build_lists()
         if self._work is None:
             # rank, npred, stack, plan, done, summed overlaps by rank, centres before,
-            # cross, finished (epoch), abort flag, pending cell moves, part
+            # cross, finished (epoch), abort flag, pending cell moves, part, the planner's
+            # cursors
             self._work = (np.empty(n, np.int64), np.empty(n, np.int64), np.empty(n, np.int64),
                           np.empty(n, np.int64), np.empty(n, np.int8), np.empty(n),
                           np.empty((n, 3)), np.empty(n, np.int8), np.zeros(n, np.int64),
-                          np.zeros(1, np.int64), np.empty(n, np.int64), np.zeros(n, np.int8))
+                          np.zeros(1, np.int64), np.empty(n, np.int64), np.zeros(n, np.int8),
+                          np.zeros((4, 2), np.int64))
         if self._plan_for is not order_ids or self._plan_parts != parts:
             w = self._work
             own = w[11]
@@ -1732,7 +1783,7 @@ class CellGrid:
             else:
                 own[:] = 0
             self._n0 = _plan_parts(order_slots, self._lists[0], self._lists[1], self._lists[2],
-                                   own, w[0], w[1], w[4], w[2], w[3], w[7])
+                                   own, w[0], w[1], w[4], w[2], w[3], w[7], w[12])
             self._plan_for = order_ids
             self._plan_parts = parts
             self.plans += 1

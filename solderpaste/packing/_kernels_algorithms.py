@@ -19,13 +19,15 @@ import math
 import numpy as np
 from numba import njit
 
+from solderpaste.packing._kernels import kernel
+
 __all__ = ["cw_sweep", "fb_step", "jt_moves", "overlap_stats"]
 
 #: Status codes: all work done, converged, a particle left its list budget (rebuild the list).
 DONE, CONVERGED, STALE = 0, 1, 2
 
 
-@njit(cache=True)
+@kernel
 def _sep(pos, a, b, box, periodic):
     dx = pos[a, 0] - pos[b, 0]
     dy = pos[a, 1] - pos[b, 1]
@@ -37,7 +39,7 @@ def _sep(pos, a, b, box, periodic):
     return dx, dy, dz, math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
-@njit(cache=True)
+@kernel
 def _place(pos, i, r, box, periodic):
     for k in range(3):
         x = pos[i, k]
@@ -51,7 +53,7 @@ def _place(pos, i, r, box, periodic):
         pos[i, k] = x
 
 
-@njit(cache=True)
+@kernel
 def _stale(pos, ref, i, budget, box, periodic):
     """Whether particle ``i`` moved more than ``budget`` from its list position."""
     s = 0.0
@@ -63,7 +65,7 @@ def _stale(pos, ref, i, budget, box, periodic):
     return s > budget * budget
 
 
-@njit(cache=True)
+@kernel
 def overlap_stats(pos, rad, box, periodic, pi, pj, f, out):
     """At the radius scale ``f``: ``out`` = (summed relative overlap over ordered pairs,
     maximum relative overlap, ordered overlapping pairs, smallest ``l_ij / (r_i + r_j)``)."""
@@ -94,12 +96,12 @@ def overlap_stats(pos, rad, box, periodic, pi, pj, f, out):
 
 
 # -- Jodrey–Tory ---------------------------------------------------------------------------------
-@njit(cache=True)
+@kernel
 def _less(k1, s1, k2, s2):
     return k1 < k2 or (k1 == k2 and s1 < s2)
 
 
-@njit(cache=True)
+@kernel
 def _push(hk, hs, hp, size, key, stamp, pid):
     c = size
     hk[c] = key
@@ -117,7 +119,7 @@ def _push(hk, hs, hp, size, key, stamp, pid):
     return size + 1
 
 
-@njit(cache=True)
+@kernel
 def _pop(hk, hs, hp, size):
     size -= 1
     hk[0] = hk[size]
@@ -233,7 +235,7 @@ def jt_moves(pos, rad, box, periodic, pi, pj, adj_start, adj, ref, budget_scale,
 
 
 # -- Clarke–Wiley --------------------------------------------------------------------------------
-@njit(cache=True)
+@kernel
 def _own_overlap(pos, rad, box, periodic, i, nbr_start, nbr):
     """Summed overlap depth [m] of particle ``i``, its largest relative overlap and the vector
     sum of its overlaps (pointing away from the neighbours)."""
@@ -258,7 +260,7 @@ def _own_overlap(pos, rad, box, periodic, i, nbr_start, nbr):
     return total, worst, vx, vy, vz
 
 
-@njit(cache=True)
+@kernel
 def cw_sweep(pos, rad, box, periodic, order, start, nbr_start, nbr, ref, budget_scale, step,
              max_halvings, limit, decrease, out):
     """A Clarke–Wiley sweep from ``order[start]``: each overlapped particle tries the move
@@ -300,7 +302,7 @@ def cw_sweep(pos, rad, box, periodic, order, start, nbr_start, nbr, ref, budget_
 
 
 # -- force-biased --------------------------------------------------------------------------------
-@njit(cache=True)
+@kernel
 def fb_step(pos, rad, box, periodic, pi, pj, f_out, eps, ref, budget_scale, disp, out):
     """One force-biased iteration (all particles at once): every pair overlapping at the
     outer scale pushes its two particles apart with ``eps p_ij d_ij / 2``,
