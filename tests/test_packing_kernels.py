@@ -9,7 +9,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as hs
 
 from solderpaste.packing import reference
-from solderpaste.packing._kernels import CellGrid, _move_to_cell
+from solderpaste.packing import _kernels
+from solderpaste.packing._kernels import CellGrid, _move_to_cell, _sort_by_id
 
 
 def brute_pairs(centres, radii, box, periodic, gap):
@@ -90,9 +91,14 @@ def sweep_reference(centres, radii, box, periodic, order):
     return x, stats
 
 
+@pytest.mark.parametrize("ahead", [False, True])
 @pytest.mark.parametrize("periodic", [False, True])
 @pytest.mark.parametrize("skin", [0.0, 0.1])
-def test_sweeps_equal_the_plain_reading_bit_for_bit(periodic, skin):
+def test_sweeps_equal_the_plain_reading_bit_for_bit(periodic, skin, ahead, monkeypatch):
+    # ahead: the random-order sweep asks for the data of the particles a few places on (from
+    # 50 000 particles; forced here at 120): a hint to the caches that changes nothing.
+    if ahead:
+        monkeypatch.setattr(CellGrid, "PREFETCH_MIN_N", 0)
     rng = np.random.default_rng(8)
     centres, radii, box = random_state(rng, 120, spread=0.25, periodic=periodic, density=0.75)
     grid = CellGrid(centres, radii, box, periodic=periodic, skin=skin)
@@ -117,13 +123,16 @@ def test_lists_and_cells_give_the_same_sweeps_through_a_disturbance_and_growth()
         order = np.argsort(rng.random(radii.size))
         with_lists.calm = True
         assert with_lists.sweep(order) == without.sweep(order)
+        # The overlaps of the whole state, from the lists where they are in use (the lists
+        # hold every particle each one can overlap, in increasing id) and from the cells.
+        assert with_lists.measure() == without.measure()
         if step % 10 == 5:
             assert with_lists.grow(order, **grow) == without.grow(order, **grow)
         if step % 20 == 10:
             moved = with_lists.centres() + rng.uniform(-0.03, 0.03, centres.shape)
             with_lists.displace(moved)
             without.displace(moved)
-    assert with_lists.list_builds >= 1
+    assert with_lists.list_builds >= 1 and with_lists.lists
     np.testing.assert_array_equal(with_lists.centres(), without.centres())
     np.testing.assert_array_equal(with_lists.radii(), without.radii())
 
@@ -140,7 +149,7 @@ def test_lists_and_cells_agree_from_the_thesis_dense_start():
     for _ in range(30):
         order = np.argsort(rng.random(3000))
         assert with_lists.sweep(order) == without.sweep(order)
-    assert with_lists.list_builds >= 1
+    assert with_lists.list_builds >= 1 and with_lists.lists
     np.testing.assert_array_equal(with_lists.centres(), without.centres())
 
 
@@ -249,3 +258,31 @@ def test_cell_overflow_rebuilds_and_goes_on():
     x, stats = sweep_reference(centres, radii, box, False, order)
     assert (total, worst, met) == tuple(stats)
     np.testing.assert_array_equal(grid.centres(), x)
+
+
+@settings(max_examples=60, deadline=None)
+@given(ids=hs.lists(hs.integers(0, 10 ** 6), unique=True, max_size=300))
+def test_the_id_sort_orders_like_argsort(ids):
+    # Insertion up to 32 neighbours, a heap sort in place beyond (a large particle among many
+    # small ones); both allocate nothing.
+    m = len(ids)
+    ov_id = np.array(ids + [-1, -1], dtype=np.int64)
+    order = np.full(m + 2, -7, dtype=np.int64)
+    _sort_by_id(ov_id, m, order)
+    np.testing.assert_array_equal(order[:m], np.argsort(np.array(ids, dtype=np.int64)))
+    assert list(order[m:]) == [-7, -7]
+
+
+def test_the_kernels_run_without_reference_counts():
+    # Compiled with numba's reference counts, every call of a kernel that takes arrays paid
+    # atomic increments and decrements (a quarter of a cell-search sweep); every kernel that
+    # allocates nothing is compiled without them, where this numba has the option.
+    from numba.core.cpu import CPUTargetOptions
+
+    if not hasattr(CPUTargetOptions, "_nrt"):
+        pytest.skip("this numba has no _nrt option")
+    for name in ("_sweep", "_sweep_part", "_plan_parts", "_measure", "_collect", "_cell_sums",
+                 "_relist", "_build_lists", "_grow", "_grow_screen", "_move_to_cell",
+                 "_sort_by_id", "_finish_parts", "_displace"):
+        assert getattr(_kernels, name).targetoptions.get("_nrt") is False, name
+    assert _kernels._build.targetoptions.get("_nrt", True) is not False  # it allocates

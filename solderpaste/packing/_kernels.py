@@ -88,6 +88,7 @@ import weakref
 import numpy as np
 from numba import njit
 from numba.core import cgutils, types
+from llvmlite import ir as llvm_ir
 from numba.extending import intrinsic
 
 __all__ = ["CellGrid", "MAX_LEVELS", "sweep_threads"]
@@ -147,6 +148,9 @@ SPIN_LIMIT = 1 << 18
 LISTED, MARKED, ESCAPED = 0, 1, 2
 #: A sweep counts the moves longer than this fraction of the list budget (stats[4]).
 QUARTER = 0.25
+#: How many places ahead a random-order sweep asks for a particle's own data, its list and
+#: its neighbours' centres.
+PREFETCH_FAR, PREFETCH_MID, PREFETCH_NEAR = 24, 16, 8
 
 
 # -- grid construction --------------------------------------------------------------------------
@@ -689,25 +693,26 @@ def _keep(stats, a, b, c, d, e):
 # -- the relocation sweep (5.19), (5.20) ---------------------------------------------------------
 @kernel
 def _sweep(start, order_slots, parts, grid, box, periodic, bufs, stats, half_skin, use_lists,
-           lists, mark_extra):
+           lists, mark_extra, ahead):
     """One Gauss-Seidel sweep (see :func:`_sweep_body`), compiled apart for walls and for a
     periodic box: the boundary test then folds away from the inner loops."""
     if periodic:
         return _sweep_body(start, order_slots, parts, grid, box, True, bufs, stats, half_skin,
-                           use_lists, lists, mark_extra)
+                           use_lists, lists, mark_extra, ahead)
     return _sweep_body(start, order_slots, parts, grid, box, False, bufs, stats, half_skin,
-                       use_lists, lists, mark_extra)
+                       use_lists, lists, mark_extra, ahead)
 
 
 @njit(cache=True, inline="always")
 def _sweep_body(start, order_slots, parts, grid, box, periodic, bufs, stats, half_skin,
-                use_lists, lists, mark_extra):
+                use_lists, lists, mark_extra, ahead):
     """One Gauss-Seidel sweep in ``order_slots`` (the sweep order, as slots) from ``start``.
 
     Each particle moves to the mean of the positions at which it would just touch each
     particle it overlaps (5.19), (5.20). ``stats`` accumulates (summed relative overlap,
     maximum relative overlap, overlaps met, moves longer than the list budget, moves longer
-    than a quarter of it). Returns
+    than a quarter of it). With ``ahead`` (and lists) it asks for the data of the particles
+    a few places on as it goes (a hint to the caches; nothing else changes). Returns
     ``(next position, status)``: status OVERFLOW means a cell was full and the grid must be
     rebuilt before going on from there.
     """
@@ -726,7 +731,27 @@ def _sweep_body(start, order_slots, parts, grid, box, periodic, bufs, stats, hal
     longest = stats[4]
     status = OK
     stop = n
+    ahead = use_lists and ahead
     for t in range(start, n):
+        if ahead:
+            # The random order jumps through memory: ask for the data of the particles a few
+            # places on, in three steps (each one's place in the lists, the list, and the
+            # centres it reads), so that they are in the caches when their turn comes.
+            if t + PREFETCH_FAR < n:
+                f = order_slots[t + PREFETCH_FAR]
+                _prefetch(pos, f)
+                _prefetch(nbr_start, f)
+                _prefetch(nbr_len, f)
+                _prefetch(x_list, f)
+                _prefetch(mode, f)
+                _prefetch(cell_of, f)
+                _prefetch(level_of, f)
+            if t + PREFETCH_MID < n:
+                _prefetch(nbr, nbr_start[order_slots[t + PREFETCH_MID]])
+            if t + PREFETCH_NEAR < n:
+                f = order_slots[t + PREFETCH_NEAR]
+                for q in range(nbr_start[f], nbr_start[f] + nbr_len[f]):
+                    _prefetch(pos, nbr[q])
         s = order_slots[t]
         x = pos[s, 0]
         y = pos[s, 1]
@@ -868,7 +893,32 @@ def _store_release(typingctx, ary, i, value):
     return types.none(ary, i, value), codegen
 
 
-@kernel
+@intrinsic
+def _prefetch(typingctx, ary, i):
+    """A hint to bring the cache line of ``ary[i]`` (of row ``i`` of a 2-D array) in: the
+    data of a particle a random-order sweep reaches a few particles later."""
+    if not (isinstance(ary, types.Array) and isinstance(i, types.Integer)):
+        return None
+
+    def codegen(context, builder, sig, args):
+        aryty = sig.args[0]
+        arr = context.make_array(aryty)(context, builder, args[0])
+        idx = context.cast(builder, args[1], sig.args[1], types.intp)
+        zero = context.get_constant(types.intp, 0)
+        ptr = cgutils.get_item_pointer(context, builder, aryty, arr,
+                                       [idx] + [zero] * (aryty.ndim - 1))
+        i8p = llvm_ir.PointerType(llvm_ir.IntType(8))
+        i32 = llvm_ir.IntType(32)
+        fnty = llvm_ir.FunctionType(llvm_ir.VoidType(), [i8p, i32, i32, i32])
+        fn = cgutils.get_or_insert_function(builder.module, fnty, "llvm.prefetch.p0")
+        # read, keep in every cache level, data
+        builder.call(fn, [builder.bitcast(ptr, i8p), i32(0), i32(3), i32(1)])
+        return context.get_dummy_value()
+
+    return types.none(ary, i), codegen
+
+
+@njit(cache=True, inline="always")
 def _plan_ready(s, rank, done, nbr_start, nbr_len, nbr):
     """Whether every particle of the list of ``s`` that comes before it in the sweep order
     is in the plan."""
@@ -880,57 +930,61 @@ def _plan_ready(s, rank, done, nbr_start, nbr_len, nbr):
     return True
 
 
-@kernel
-def _plan_take(h, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top, base, front):
+@njit(cache=True, inline="always")
+def _plan_next(h, n, own, npred, done, stack, top, bottom, front):
     """The next particle of part ``h`` that is ready for the plan: one its scan released
-    (``stack``), else the next of its own in slot order whose predecessors are in; -1 when
-    its scan is over."""
-    n = own.shape[0]
+    (its stack, ``stack[bottom:top]``), else the next of its own in slot order from
+    ``front`` whose predecessors are all in (``npred == 0``: the lists are symmetric, so
+    the count is of the very particles that read it and that it reads); -1 when its scan is
+    over. Returns ``(slot, top, front)``: the cursors are the caller's locals, in registers."""
     while True:
-        if top[h] > base[h]:
-            top[h] -= 1
-            s = stack[top[h]]
-        elif front[h] < n:
-            s = front[h]
-            front[h] += 1
+        if top > bottom:
+            top -= 1
+            s = stack[top]
+        elif front < n:
+            s = front
+            front += 1
             if own[s] != h or npred[s] != 0:
                 continue
         else:
-            return -1
-        if done[s] == 0 and _plan_ready(s, rank, done, nbr_start, nbr_len, nbr):
-            return s
+            return -1, top, front
+        if done[s] == 0:
+            return s, top, front
 
 
-@kernel
-def _plan_commit(s, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top, front,
-                 plan, filled):
-    """Put ``s`` into the plan of its part, and release onto its part's stack each later
-    neighbour behind that part's scan whose last predecessor it was."""
-    h = own[s]
+@njit(cache=True, inline="always")
+def _plan_put(s, at, rank, npred, done, own, nbr_start, nbr_len, nbr, stack, plan, top0, top1,
+              front0, front1):
+    """Put ``s`` into the plan at ``at``, and release onto its part's stack each later
+    neighbour behind that part's scan whose last predecessor it was. Returns the two
+    stacks' tops."""
     done[s] = 1
-    plan[filled[h]] = s
-    filled[h] += 1
+    plan[at] = s
     rs = rank[s]
     for p in range(nbr_start[s], nbr_start[s] + nbr_len[s]):
         c = nbr[p]
         later = 1 if rank[c] > rs else 0  # no branch: the outcome is random
         left = npred[c] - later
         npred[c] = left
-        hc = own[c]
-        if later == 1 and left == 0 and c < front[hc]:
-            stack[top[hc]] = c
-            top[hc] += 1
+        if later == 1 and left == 0:
+            if own[c] == 0:
+                if c < front0:
+                    stack[top0] = c
+                    top0 += 1
+            elif c < front1:
+                stack[top1] = c
+                top1 += 1
+    return top0, top1
 
 
 @kernel
 def _plan_parts(order_slots, nbr_start, nbr_len, nbr, own, rank, npred, done, stack, plan,
-                cross, cursors):
+                cross):
     """An order of execution for a sweep in ``order_slots`` (slots) that gives the sweep's
     result, walks through memory and may be shared by two threads: ``plan`` (slots), the
     particles of part 0 (``own == 0``) first, then those of part 1; returns how many are of
     part 0. ``rank[slot]`` is the place of each in the sweep order, ``cross[slot]`` whether
-    it must wait for a particle of the other part; ``cursors`` (int, shape (4, 2)) is
-    scratch: each part's start, stack top, plan length and scan position.
+    it must wait for a particle of the other part.
 
     Particle ``s`` reads the centres of its list only and writes its own, and the lists are
     symmetric, so two updates commute unless the two particles are in each other's lists.
@@ -961,30 +1015,35 @@ def _plan_parts(order_slots, nbr_start, nbr_len, nbr, own, rank, npred, done, st
         npred[s] = k
         cross[s] = other
         n0 += 1 if hs == 0 else 0
-    base, top, filled, front = cursors[0], cursors[1], cursors[2], cursors[3]
-    for h in range(2):
-        base[h] = 0 if h == 0 else n0  # each part's plan, and its stack, start here
-        top[h] = base[h]
-        filled[h] = base[h]
-        front[h] = 0
+    # Each part's plan, and its stack, start at 0 and n0.
+    top0, front0, fill0 = 0, 0, 0
+    top1, front1, fill1 = n0, 0, n0
     while True:
-        a = _plan_take(0, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top, base,
-                       front)
+        a, top0, front0 = _plan_next(0, n, own, npred, done, stack, top0, 0, front0)
         if a >= 0:
-            _plan_commit(a, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top,
-                         front, plan, filled)
-        b = _plan_take(1, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top, base,
-                       front)
+            top0, top1 = _plan_put(a, fill0, rank, npred, done, own, nbr_start, nbr_len, nbr,
+                                   stack, plan, top0, top1, front0, front1)
+            fill0 += 1
+        b, top1, front1 = _plan_next(1, n, own, npred, done, stack, top1, n0, front1)
         if b >= 0:
-            _plan_commit(b, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top,
-                         front, plan, filled)
+            top0, top1 = _plan_put(b, fill1, rank, npred, done, own, nbr_start, nbr_len, nbr,
+                                   stack, plan, top0, top1, front0, front1)
+            fill1 += 1
         if a < 0 and b < 0:
             break
-    while filled[0] + filled[1] - n0 < n:  # the leftovers: the earliest is always ready
+    # With symmetric lists there are none left; with a list that is not, the earliest left
+    # is always ready.
+    while fill0 + fill1 - n0 < n:
         for s in range(n):
             if done[s] == 0 and _plan_ready(s, rank, done, nbr_start, nbr_len, nbr):
-                _plan_commit(s, own, rank, npred, done, nbr_start, nbr_len, nbr, stack, top,
-                             front, plan, filled)
+                if own[s] == 0:
+                    top0, top1 = _plan_put(s, fill0, rank, npred, done, own, nbr_start,
+                                           nbr_len, nbr, stack, plan, top0, top1, n, n)
+                    fill0 += 1
+                else:
+                    top0, top1 = _plan_put(s, fill1, rank, npred, done, own, nbr_start,
+                                           nbr_len, nbr, stack, plan, top0, top1, n, n)
+                    fill1 += 1
     return n0
 
 
@@ -1192,33 +1251,60 @@ def _displace(new_pos, parts, grid, box, periodic, bufs, half_skin, use_lists, l
 
 
 @njit(cache=True, inline="always")
-def _measure_body(parts, grid, box, periodic, bufs, stats, part):
+def _measure_body(parts, grid, box, periodic, bufs, stats, part, use_lists, lists):
     """The overlaps of the whole state: stats = (summed relative overlap over ordered pairs,
     maximum relative overlap, overlapping pairs).
 
     The particles are visited in slot (spatial) order, each one's overlaps summed in
-    increasing id into ``part[id]``; the parts are then added in increasing id, as the plain
-    reading adds them.
+    increasing id into ``part[id]`` (from its list where it is listed: the list holds every
+    particle it can overlap, in increasing id; else from the cells); the parts are then added
+    in increasing id, as the plain reading adds them.
     """
     pos, rad, ids, where = parts
     cand, ov_id, ov_v, order = bufs
+    nbr_start, nbr_len, nbr, mode = lists[0], lists[1], lists[2], lists[4]
+    box0 = box[0]
+    box1 = box[1]
+    box2 = box[2]
     n = where.shape[0]
     worst = 0.0
     met = 0
     for s in range(n):
         r = rad[s]
-        m = _collect(s, pos[s, 0], pos[s, 1], pos[s, 2], r, 0.0, parts, grid, box, periodic,
-                     bufs)
-        _sort_by_id(ov_id, m, order)
         total = 0.0
-        for q in range(m):
-            v = order[q]
-            rel = (ov_v[v, 4] - ov_v[v, 3]) / r
-            total += rel
-            if rel > worst:
-                worst = rel
+        if use_lists and mode[s] == LISTED:
+            x = pos[s, 0]
+            y = pos[s, 1]
+            z = pos[s, 2]
+            a = nbr_start[s]
+            for q in range(a, a + nbr_len[s]):
+                c = nbr[q]
+                dx = _image(x - pos[c, 0], box0, periodic)
+                dy = _image(y - pos[c, 1], box1, periodic)
+                dz = _image(z - pos[c, 2], box2, periodic)
+                d2 = dx * dx + dy * dy + dz * dz
+                rr = r + rad[c]
+                if d2 >= rr * rr * _REJECT:
+                    continue
+                d = math.sqrt(d2)
+                if d < rr:  # the test and the sum of _collect's path, in the same order
+                    rel = (rr - d) / r
+                    total += rel
+                    if rel > worst:
+                        worst = rel
+                    met += 1
+        else:
+            m = _collect(s, pos[s, 0], pos[s, 1], pos[s, 2], r, 0.0, parts, grid, box,
+                         periodic, bufs)
+            _sort_by_id(ov_id, m, order)
+            for q in range(m):
+                v = order[q]
+                rel = (ov_v[v, 4] - ov_v[v, 3]) / r
+                total += rel
+                if rel > worst:
+                    worst = rel
+            met += m
         part[ids[s]] = total
-        met += m
     total = 0.0
     for i in range(n):
         total += part[i]
@@ -1228,11 +1314,11 @@ def _measure_body(parts, grid, box, periodic, bufs, stats, part):
 
 
 @kernel
-def _measure(parts, grid, box, periodic, bufs, stats, part):
+def _measure(parts, grid, box, periodic, bufs, stats, part, use_lists, lists):
     # compiled apart for walls and for a periodic box (see _image)
     if periodic:
-        return _measure_body(parts, grid, box, True, bufs, stats, part)
-    return _measure_body(parts, grid, box, False, bufs, stats, part)
+        return _measure_body(parts, grid, box, True, bufs, stats, part, use_lists, lists)
+    return _measure_body(parts, grid, box, False, bufs, stats, part, use_lists, lists)
 
 
 # -- the Appendix 1 'grow' step -----------------------------------------------------------------
@@ -1545,6 +1631,10 @@ class CellGrid:
     MORTON_MIN_N = 50_000
     #: 'grow' marks the particles it can act on first from this many particles on.
     GROW_SCREEN_MIN_N = 8000
+    #: A sweep in the random order with lists asks for the data of the particles a few places
+    #: on (:data:`PREFETCH_FAR` ...) from this many particles on; below, the data are in the
+    #: caches (at 2x10^4 it made no difference; at 10^5 such a sweep took 0.8 of its time).
+    PREFETCH_MIN_N = 50_000
 
     def __init__(self, centres, radii, box, *, periodic: bool,
                  max_levels: int = MAX_LEVELS, skin: float = 0.1) -> None:
@@ -1710,7 +1800,7 @@ class CellGrid:
         while t < n:
             t, status = _sweep(t, order_slots, self._parts, self._grid, self.box,
                                self.periodic, self._bufs, stats, self.half_skin, self.lists,
-                               self._lists, self._mark_extra)
+                               self._lists, self._mark_extra, n >= self.PREFETCH_MIN_N)
             if status == OVERFLOW:
                 lists = self.lists
                 self.rebuild()
@@ -1766,13 +1856,11 @@ class CellGrid:
             self._build_lists()
         if self._work is None:
             # rank, npred, stack, plan, done, summed overlaps by rank, centres before,
-            # cross, finished (epoch), abort flag, pending cell moves, part, the planner's
-            # cursors
+            # cross, finished (epoch), abort flag, pending cell moves, part
             self._work = (np.empty(n, np.int64), np.empty(n, np.int64), np.empty(n, np.int64),
                           np.empty(n, np.int64), np.empty(n, np.int8), np.empty(n),
                           np.empty((n, 3)), np.empty(n, np.int8), np.zeros(n, np.int64),
-                          np.zeros(1, np.int64), np.empty(n, np.int64), np.zeros(n, np.int8),
-                          np.zeros((4, 2), np.int64))
+                          np.zeros(1, np.int64), np.empty(n, np.int64), np.zeros(n, np.int8))
         if self._plan_for is not order_ids or self._plan_parts != parts:
             w = self._work
             own = w[11]
@@ -1783,7 +1871,7 @@ class CellGrid:
             else:
                 own[:] = 0
             self._n0 = _plan_parts(order_slots, self._lists[0], self._lists[1], self._lists[2],
-                                   own, w[0], w[1], w[4], w[2], w[3], w[7], w[12])
+                                   own, w[0], w[1], w[4], w[2], w[3], w[7])
             self._plan_for = order_ids
             self._plan_parts = parts
             self.plans += 1
@@ -1846,7 +1934,7 @@ class CellGrid:
         overlapping pairs) of the current state."""
         stats = np.zeros(3)
         _measure(self._parts, self._grid, self.box, self.periodic, self._bufs, stats,
-                 self._part)
+                 self._part, self.lists, self._lists)
         return float(stats[0]), float(stats[1]), int(stats[2])
 
     def grow(self, order_ids, *, caps, search: float, divisor: float, max_contacts: int,
