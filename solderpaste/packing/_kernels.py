@@ -253,7 +253,7 @@ def _morton(ix, iy, iz):
     return key
 
 
-@kernel
+@njit(cache=True, inline="always")
 def _cell_index(k, x, y, z, lvl_inv, lvl_n, lvl_off):
     # x * (1/w) is monotone in x like x / w, which is all the searches need, and cheaper.
     ix = int(math.floor(x * lvl_inv[k, 0]))
