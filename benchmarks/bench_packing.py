@@ -4,13 +4,14 @@ Run on demand (not a test)::
 
     python benchmarks/bench_packing.py speed        # 3 000, 2x10^4, 10^5 equal spheres to 1e-4
     python benchmarks/bench_packing.py scaling      # cost per sweep against N, 10^4 ... 10^6
+    python benchmarks/bench_packing.py whole        # whole relaxations against N, to 10^6
     python benchmarks/bench_packing.py reference    # speed-up against the O(N^2) reading
     python benchmarks/bench_packing.py threads      # one thread against two, 2x10^4 and 10^5
     python benchmarks/bench_packing.py wide         # log-normal, sigma(ln r) = 1
     python benchmarks/bench_packing.py reproduce    # the thesis' values, >= 10 seeds
     python benchmarks/bench_packing.py all
 
-Options: ``--seeds S`` (reproduce, default 10), ``--max-n N`` (scaling, default 10^6),
+Options: ``--seeds S`` (reproduce, default 10), ``--max-n N`` (scaling, whole, default 10^6),
 ``--boundary walls|periodic|both`` (reproduce, default both).
 
 Every timing is after a JIT warm-up (the kernels are compiled and cached on the first run)
@@ -145,6 +146,26 @@ def scaling(args) -> None:
               f"sweeps), over N = {ns[0]} ... {ns[-1]} (target k <= 1.1)")
 
 
+def whole(args) -> None:
+    print("== whole relaxations against N (equal spheres, walled cube, to 1e-4): wall time, "
+          "cost per sweep over the whole run, peak memory ==")
+    ns = [n for n in (10_000, 30_000, 100_000, 300_000, 1_000_000) if n <= args.max_n]
+    costs = []
+    for n in ns:
+        elapsed, final, hist = relax_equal(n, 0)
+        costs.append(elapsed / hist.sweeps)
+        target = " (target 15 min, 2 GiB)" if n == 1_000_000 else ""
+        print(f"N = {n:>8d}: {elapsed:8.1f} s{target}, {hist.sweeps} sweeps, "
+              f"{costs[-1] / n * 1e9:6.1f} ns per particle-sweep, density "
+              f"{final.packing_density:.4f}, converged {hist.converged}, final mean overlap "
+              f"{hist.final_mean_overlap:.2e}, peak memory {peak_memory_mib():.0f} MiB")
+        sys.stdout.flush()
+    if len(ns) > 1:
+        k = np.polyfit(np.log(ns), np.log(costs), 1)[0]
+        print(f"whole-run cost per sweep ~ N^k: k = {k:.3f} over N = {ns[0]} ... {ns[-1]} "
+              f"(target k <= 1.1)")
+
+
 def threads(args) -> None:
     print("== threads: the planned sweeps in one thread and in two (SOLDERPASTE_THREADS), "
           "wall time, same run ==")
@@ -273,8 +294,8 @@ def reproduce(args) -> None:
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("what", nargs="?", default="all",
-                        choices=("speed", "scaling", "reference", "threads", "wide",
-                                 "reproduce", "all"))
+                        choices=("speed", "scaling", "whole", "reference", "threads",
+                                 "wide", "reproduce", "all"))
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--max-n", type=int, default=1_000_000)
     parser.add_argument("--boundary", default="both", choices=("walls", "periodic", "both"))
@@ -282,7 +303,7 @@ def main(argv=None) -> None:
     start = time.perf_counter()
     warm_up()
     print(f"JIT warm-up {time.perf_counter() - start:.1f} s")
-    for name in ("speed", "scaling", "reference", "threads", "wide", "reproduce"):
+    for name in ("speed", "scaling", "whole", "reference", "threads", "wide", "reproduce"):
         if args.what in (name, "all"):
             globals()[name](args)
     print(f"total {time.perf_counter() - start:.0f} s, peak memory {peak_memory_mib():.0f} MiB")
