@@ -1673,6 +1673,9 @@ class CellGrid:
         self._bufs2 = None  # that thread's scratch, where it makes lists
         self._part = np.empty(n)  # per particle, by id (measure)
         self._flag = np.empty(n, np.int8)  # per particle, by id (grow)
+        self._slots_of = None  # the sweep order _slots is made for, at rebuild _slots_at
+        self._slots = None
+        self._slots_at = -1
         self.rebuild()
 
     @property
@@ -1776,7 +1779,10 @@ class CellGrid:
     # -- kernels ------------------------------------------------------------------------------
     def sweep(self, order_ids) -> tuple[float, float, int]:
         """One relocation sweep in the order ``order_ids`` (particle indices); returns the
-        summed and the maximum relative overlap and the overlaps the sweep met."""
+        summed and the maximum relative overlap and the overlaps the sweep met.
+
+        A new order is a new array: while the same array comes back (the sweeps of a block),
+        the grid reuses what it derived from it (the order in slots, the plan)."""
         n = self.n_particles
         if self.half_skin > 0.0:
             if self.lists and self.marked > self.LIST_MARKED_LIMIT * n:
@@ -1784,7 +1790,7 @@ class CellGrid:
             if not self.lists and self.calm:
                 self._build_lists()
         # In slots: the sweep reads its order in sequence, not through a random lookup.
-        order_slots = self.where[order_ids]
+        order_slots = self._order_slots(order_ids)
         stats = np.zeros(5)
         if self._may_schedule(order_ids, order_slots):
             status, planned = self._sweep_planned()
@@ -1804,10 +1810,19 @@ class CellGrid:
             if status == OVERFLOW:
                 lists = self.lists
                 self.rebuild()
-                order_slots = self.where[order_ids]
+                order_slots = self._order_slots(order_ids)
                 if lists:  # the lists hold slots: make them anew in the new order
                     self._build_lists()
         return self._finish_sweep(stats)
+
+    def _order_slots(self, order_ids):
+        """The sweep order in slots: a gather through the whole of ``where``, made once per
+        order and per rebuild (which moves the slots), not once per sweep."""
+        if self._slots_of is not order_ids or self._slots_at != self.rebuilds:
+            self._slots = self.where[order_ids]
+            self._slots_of = order_ids
+            self._slots_at = self.rebuilds
+        return self._slots
 
     def _finish_sweep(self, stats) -> tuple[float, float, int]:
         n = self.n_particles
