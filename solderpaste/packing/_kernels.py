@@ -1273,26 +1273,12 @@ def _measure_body(parts, grid, box, periodic, bufs, stats, part, use_lists, list
         r = rad[s]
         total = 0.0
         if use_lists and mode[s] == LISTED:
-            x = pos[s, 0]
-            y = pos[s, 1]
-            z = pos[s, 2]
-            a = nbr_start[s]
-            for q in range(a, a + nbr_len[s]):
-                c = nbr[q]
-                dx = _image(x - pos[c, 0], box0, periodic)
-                dy = _image(y - pos[c, 1], box1, periodic)
-                dz = _image(z - pos[c, 2], box2, periodic)
-                d2 = dx * dx + dy * dy + dz * dz
-                rr = r + rad[c]
-                if d2 >= rr * rr * _REJECT:
-                    continue
-                d = math.sqrt(d2)
-                if d < rr:  # the test and the sum of _collect's path, in the same order
-                    rel = (rr - d) / r
-                    total += rel
-                    if rel > worst:
-                        worst = rel
-                    met += 1
+            # The sums of a relocation (its move left unused): the test and the sum of the
+            # cells' path below, in the same order.
+            _, _, _, total, worst, m, _ = _list_sums(s, pos[s, 0], pos[s, 1], pos[s, 2], r,
+                                                     worst, pos, rad, nbr_start, nbr_len, nbr,
+                                                     box0, box1, box2, periodic)
+            met += m
         else:
             m = _collect(s, pos[s, 0], pos[s, 1], pos[s, 2], r, 0.0, parts, grid, box,
                          periodic, bufs)
