@@ -86,9 +86,9 @@ import time
 import weakref
 
 import numpy as np
+from llvmlite import ir as llvm_ir
 from numba import njit
 from numba.core import cgutils, types
-from llvmlite import ir as llvm_ir
 from numba.extending import intrinsic
 
 __all__ = ["CellGrid", "MAX_LEVELS", "sweep_threads"]
@@ -100,9 +100,11 @@ def _borrowing_options() -> dict:
 
     Every kernel here only borrows the arrays it is given. Compiled with reference counts, a
     kernel that takes arrays (or tuples of them) increments and decrements each one's count
-    on every call, and inside loops wherever the compiler's pruning cannot pair them: atomic
-    instructions, each a barrier to the memory accesses around it. They took a quarter of a
-    sweep that searches the cells and nine tenths of 'grow''s screen."""
+    on every call, and inside loops wherever the compiler's pruning cannot pair them (a cell
+    search paid some 40 a particle): atomic instructions, each a barrier to the memory
+    accesses around it, contended where two threads sweep. Measured at 2x10^4 particles,
+    they took a quarter of a sweep that searches the cells (perf) and made 'grow''s screen
+    15 times as slow."""
     try:
         from numba.core.cpu import CPUTargetOptions
     except ImportError:  # pragma: no cover - another numba layout
@@ -111,8 +113,8 @@ def _borrowing_options() -> dict:
 
 
 #: The decorator of every kernel that allocates no array (see :func:`_borrowing_options`);
-#: the few that allocate (:func:`_build`, :func:`_plan_parts`) keep plain ``njit``. Inlined
-#: helpers (``inline="always"``) take the setting of the kernel they are inlined into.
+#: :func:`_build`, which allocates the grid, keeps plain ``njit``. Inlined helpers
+#: (``inline="always"``) take the setting of the kernel they are inlined into.
 kernel = njit(cache=True, **_borrowing_options())
 #: The same, releasing the GIL (the kernels a second thread runs).
 kernel_nogil = njit(cache=True, nogil=True, **_borrowing_options())
