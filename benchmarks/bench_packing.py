@@ -96,6 +96,18 @@ def relax_equal(n: int, seed: int, *, tolerance=1e-4, boundary="walls"):
     return time.perf_counter() - start, final, history
 
 
+def outcome(n: int, elapsed: float, final, hist) -> str:
+    """The figures every whole relaxation reports, after its wall time ``elapsed`` [s]."""
+    return (f"{hist.sweeps} sweeps, {elapsed / hist.sweeps / n * 1e9:6.1f} ns per "
+            f"particle-sweep, density {final.packing_density:.4f}, converged "
+            f"{hist.converged}, final mean overlap {hist.final_mean_overlap:.2e}, peak memory "
+            f"{peak_memory_mib():.0f} MiB")
+
+
+#: The particle numbers of the scaling measurements (up to ``--max-n``).
+SIZES = (10_000, 30_000, 100_000, 300_000, 1_000_000)
+
+
 def speed(args) -> None:
     print("== speed: equal spheres, walled cube, initial density 0.8, to d-epsilon 1e-4 ==")
     for n, repeats, target in ((3000, 3, 1.0), (20000, 1, 5.0), (100000, 1, 60.0)):
@@ -108,10 +120,7 @@ def speed(args) -> None:
         parts = 2 if n >= CellGrid.THREAD_MIN_N and sweep_threads() >= 2 else 1
         print(f"N = {n:>7d}: {min(times):8.2f} s (best of {repeats}; target {target:g} s; "
               f"planned sweeps in {parts} thread{'s' if parts > 1 else ''}), "
-              f"{hist.sweeps} sweeps, {min(times) / hist.sweeps / n * 1e9:6.1f} ns per "
-              f"particle-sweep, density {final.packing_density:.4f}, converged "
-              f"{hist.converged}, final mean overlap {hist.final_mean_overlap:.2e}, peak "
-              f"memory {peak_memory_mib():.0f} MiB")
+              + outcome(n, min(times), final, hist))
         sys.stdout.flush()
 
 
@@ -128,7 +137,7 @@ def sweep_cost(n: int, seed: int = 0, sweeps: int = 40) -> tuple[float, float, i
 
 def scaling(args) -> None:
     print("== scaling: cost per sweep against N (equal spheres, walled cube) ==")
-    ns = [n for n in (10_000, 30_000, 100_000, 300_000, 1_000_000) if n <= args.max_n]
+    ns = [n for n in SIZES if n <= args.max_n]
     late, early = [], []
     for n in ns:
         start = time.perf_counter()
@@ -149,16 +158,13 @@ def scaling(args) -> None:
 def whole(args) -> None:
     print("== whole relaxations against N (equal spheres, walled cube, to 1e-4): wall time, "
           "cost per sweep over the whole run, peak memory ==")
-    ns = [n for n in (10_000, 30_000, 100_000, 300_000, 1_000_000) if n <= args.max_n]
+    ns = [n for n in SIZES if n <= args.max_n]
     costs = []
     for n in ns:
         elapsed, final, hist = relax_equal(n, 0)
         costs.append(elapsed / hist.sweeps)
         target = " (target 15 min, 2 GiB)" if n == 1_000_000 else ""
-        print(f"N = {n:>8d}: {elapsed:8.1f} s{target}, {hist.sweeps} sweeps, "
-              f"{costs[-1] / n * 1e9:6.1f} ns per particle-sweep, density "
-              f"{final.packing_density:.4f}, converged {hist.converged}, final mean overlap "
-              f"{hist.final_mean_overlap:.2e}, peak memory {peak_memory_mib():.0f} MiB")
+        print(f"N = {n:>8d}: {elapsed:8.1f} s{target}, " + outcome(n, elapsed, final, hist))
         sys.stdout.flush()
     if len(ns) > 1:
         k = np.polyfit(np.log(ns), np.log(costs), 1)[0]
