@@ -91,14 +91,18 @@ def sweep_reference(centres, radii, box, periodic, order):
     return x, stats
 
 
+@pytest.mark.parametrize("masked", [False, True])
 @pytest.mark.parametrize("ahead", [False, True])
 @pytest.mark.parametrize("periodic", [False, True])
 @pytest.mark.parametrize("skin", [0.0, 0.1])
-def test_sweeps_equal_the_plain_reading_bit_for_bit(periodic, skin, ahead, monkeypatch):
+def test_sweeps_equal_the_plain_reading_bit_for_bit(periodic, skin, ahead, masked, monkeypatch):
     # ahead: the random-order sweep asks for the data of the particles a few places on (from
     # 50 000 particles; forced here at 120): a hint to the caches that changes nothing.
+    # masked: the list sums test the neighbours in a pass without branches, then sum the
+    # overlapping ones (where fewer than MASK_HIT_FRACTION overlap; forced on and off here).
     if ahead:
         monkeypatch.setattr(CellGrid, "PREFETCH_MIN_N", 0)
+    monkeypatch.setattr(CellGrid, "MASK_HIT_FRACTION", 1e9 if masked else 0.0)
     rng = np.random.default_rng(8)
     centres, radii, box = random_state(rng, 120, spread=0.25, periodic=periodic, density=0.75)
     grid = CellGrid(centres, radii, box, periodic=periodic, skin=skin)
@@ -110,6 +114,30 @@ def test_sweeps_equal_the_plain_reading_bit_for_bit(periodic, skin, ahead, monke
         x, stats = sweep_reference(x, radii, box, periodic, order)
         assert (total, worst, met) == tuple(stats)
         np.testing.assert_array_equal(grid.centres(), x)
+    assert grid.masked == (masked and skin > 0.0)
+
+
+@pytest.mark.parametrize("periodic", [False, True])
+def test_masked_list_sums_of_lists_longer_than_a_mask_equal_the_plain_reading(periodic,
+                                                                              monkeypatch):
+    # The branch-free pass tests up to 64 listed neighbours at a time: three spheres of
+    # radius 7 among 400 of radius about 1 list some 80 to 100 each, in two runs of 64.
+    monkeypatch.setattr(CellGrid, "MASK_HIT_FRACTION", 1e9)
+    rng = np.random.default_rng(12)
+    radii = np.concatenate([np.full(3, 7.0), np.exp(rng.normal(0.0, 0.1, 400))])
+    box = np.full(3, (4.0 / 3.0 * np.pi * np.sum(radii ** 3) / 0.7) ** (1 / 3))
+    centres = rng.random((radii.size, 3)) * box
+    grid = CellGrid(centres, radii, box, periodic=periodic)
+    x = centres.copy()
+    for _ in range(6):
+        order = np.argsort(rng.random(radii.size))
+        grid.calm = True
+        total, worst, met = grid.sweep(order)
+        x, stats = sweep_reference(x, radii, box, periodic, order)
+        assert (total, worst, met) == tuple(stats)
+        np.testing.assert_array_equal(grid.centres(), x)
+    assert grid.masked and grid.lists
+    assert grid._lists[1].max() > 64  # the largest lists in two runs
 
 
 def test_lists_and_cells_give_the_same_sweeps_through_a_disturbance_and_growth():

@@ -89,6 +89,7 @@ import numpy as np
 from llvmlite import ir as llvm_ir
 from numba import njit
 from numba.core import cgutils, types
+from numba.cpython.unsafe.numbers import trailing_zeros
 from numba.extending import intrinsic
 
 __all__ = ["CellGrid", "MAX_LEVELS", "sweep_threads"]
@@ -253,6 +254,19 @@ def _morton(ix, iy, iz):
         key |= ((iy >> b) & 1) << (3 * b + 1)
         key |= ((iz >> b) & 1) << (3 * b + 2)
     return key
+
+
+@njit(cache=True, inline="always")
+def _largest(a):
+    """``a.max()`` of a non-empty 1-d array, as a loop: numpy's ``max`` in numba iterates
+    through ``np.nditer``, which allocates, and so does not compile in a kernel without the
+    runtime's reference counts (it did only where a kernel with them had compiled it before
+    in the same process)."""
+    top = a[0]
+    for k in range(1, a.shape[0]):
+        if a[k] > top:
+            top = a[k]
+    return top
 
 
 @njit(cache=True, inline="always")
@@ -449,7 +463,7 @@ def _build_lists_body(lo, hi, parts, grid, box, periodic, bufs, half_skin, slack
     pos, rad, ids, where = parts
     cand, ov_id, ov_v, order = bufs
     nbr_start, nbr_len, x_list, mode = lists[0], lists[1], lists[3], lists[4]
-    r_top = grid[0].max()
+    r_top = _largest(grid[0])
     p = 0
     for s in range(lo, hi):
         r = rad[s]
@@ -570,7 +584,7 @@ def _relist(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra):
         _remove(nbr[a + q], s, lists)
     nbr_len[s] = 0
     r = rad[s]
-    r_top = grid[0].max()
+    r_top = _largest(grid[0])
     # The neighbours keep moving within their own budgets b_j: reach b_s + 2 b_j beyond touch.
     m = _collect(s, pos[s, 0], pos[s, 1], pos[s, 2], r, half_skin * (r + 2.0 * r_top), parts,
                  grid, box, periodic, bufs)
@@ -646,10 +660,19 @@ def _cell_sums(s, x, y, z, r, worst, parts, grid, box, periodic, bufs):
 
 @njit(cache=True, inline="always")
 def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, box1, box2,
-               periodic):
+               periodic, masked):
     """The sums of :func:`_cell_sums` over the neighbour list of slot ``s``: the list is in
     increasing id, so the sums are taken as it comes, as the plain reading does. Shared by
-    the sweep in the sweep order and the planned sweep (inlined into both)."""
+    the sweep in the sweep order, the planned sweep and the overlap measure (inlined).
+
+    Two readings of the same sums, to the bit. With ``masked``, in two passes over each run
+    of up to 64 entries: the first tests every entry against the contact distance and sets
+    a bit per overlap, without a branch; the second takes the set bits in order and sums
+    those entries. Where about half the listed neighbours overlap (a packing near its
+    tolerance), whether the next one does is a coin toss the processor cannot predict, and
+    the branch of the plain loop costs more than the second pass; where most overlap (early
+    in a relaxation) the plain loop is the cheaper (see :attr:`CellGrid.MASK_HIT_FRACTION`).
+    """
     sx = 0.0
     sy = 0.0
     sz = 0.0
@@ -657,28 +680,63 @@ def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, bo
     met = 0
     moved = 0
     a = nbr_start[s]
-    for q in range(a, a + nbr_len[s]):
-        c = nbr[q]
-        dx = _image(x - pos[c, 0], box0, periodic)
-        dy = _image(y - pos[c, 1], box1, periodic)
-        dz = _image(z - pos[c, 2], box2, periodic)
-        d2 = dx * dx + dy * dy + dz * dz
-        rr = r + rad[c]
-        if d2 >= rr * rr * _REJECT:
-            continue
-        d = math.sqrt(d2)
-        if d < rr:
-            met += 1
-            rel = (rr - d) / r
-            srel += rel
-            if rel > worst:
-                worst = rel
-            if d > 0.0:  # coincident centres give no direction to move in (Appendix 1)
-                g = (rr - d) / d
-                sx += dx * g
-                sy += dy * g
-                sz += dz * g
-                moved += 1
+    end = a + nbr_len[s]
+    if not masked:
+        for q in range(a, end):
+            c = nbr[q]
+            dx = _image(x - pos[c, 0], box0, periodic)
+            dy = _image(y - pos[c, 1], box1, periodic)
+            dz = _image(z - pos[c, 2], box2, periodic)
+            d2 = dx * dx + dy * dy + dz * dz
+            rr = r + rad[c]
+            if d2 >= rr * rr * _REJECT:
+                continue
+            d = math.sqrt(d2)
+            if d < rr:
+                met += 1
+                rel = (rr - d) / r
+                srel += rel
+                if rel > worst:
+                    worst = rel
+                if d > 0.0:  # coincident centres give no direction to move in (Appendix 1)
+                    g = (rr - d) / d
+                    sx += dx * g
+                    sy += dy * g
+                    sz += dz * g
+                    moved += 1
+        return sx, sy, sz, srel, worst, met, moved
+    while a < end:
+        b = min(a + 64, end)
+        mask = np.uint64(0)
+        for q in range(a, b):
+            c = nbr[q]
+            dx = _image(x - pos[c, 0], box0, periodic)
+            dy = _image(y - pos[c, 1], box1, periodic)
+            dz = _image(z - pos[c, 2], box2, periodic)
+            rr = r + rad[c]
+            hit = dx * dx + dy * dy + dz * dz < rr * rr * _REJECT
+            mask |= (np.uint64(1) if hit else np.uint64(0)) << np.uint64(q - a)
+        while mask != np.uint64(0):
+            c = nbr[a + np.int64(trailing_zeros(mask))]
+            mask &= mask - np.uint64(1)
+            dx = _image(x - pos[c, 0], box0, periodic)
+            dy = _image(y - pos[c, 1], box1, periodic)
+            dz = _image(z - pos[c, 2], box2, periodic)
+            rr = r + rad[c]
+            d = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if d < rr:
+                met += 1
+                rel = (rr - d) / r
+                srel += rel
+                if rel > worst:
+                    worst = rel
+                if d > 0.0:
+                    g = (rr - d) / d
+                    sx += dx * g
+                    sy += dy * g
+                    sz += dz * g
+                    moved += 1
+        a = b
     return sx, sy, sz, srel, worst, met, moved
 
 
@@ -695,19 +753,19 @@ def _keep(stats, a, b, c, d, e):
 # -- the relocation sweep (5.19), (5.20) ---------------------------------------------------------
 @kernel
 def _sweep(start, order_slots, parts, grid, box, periodic, bufs, stats, half_skin, use_lists,
-           lists, mark_extra, ahead):
+           lists, mark_extra, ahead, masked):
     """One Gauss-Seidel sweep (see :func:`_sweep_body`), compiled apart for walls and for a
     periodic box: the boundary test then folds away from the inner loops."""
     if periodic:
         return _sweep_body(start, order_slots, parts, grid, box, True, bufs, stats, half_skin,
-                           use_lists, lists, mark_extra, ahead)
+                           use_lists, lists, mark_extra, ahead, masked)
     return _sweep_body(start, order_slots, parts, grid, box, False, bufs, stats, half_skin,
-                       use_lists, lists, mark_extra, ahead)
+                       use_lists, lists, mark_extra, ahead, masked)
 
 
 @njit(cache=True, inline="always")
 def _sweep_body(start, order_slots, parts, grid, box, periodic, bufs, stats, half_skin,
-                use_lists, lists, mark_extra, ahead):
+                use_lists, lists, mark_extra, ahead, masked):
     """One Gauss-Seidel sweep in ``order_slots`` (the sweep order, as slots) from ``start``.
 
     Each particle moves to the mean of the positions at which it would just touch each
@@ -762,7 +820,7 @@ def _sweep_body(start, order_slots, parts, grid, box, periodic, bufs, stats, hal
         if use_lists and mode[s] == LISTED:
             sx, sy, sz, srel, worst, m, moved = _list_sums(s, x, y, z, r, worst, pos, rad,
                                                            nbr_start, nbr_len, nbr, box0,
-                                                           box1, box2, periodic)
+                                                           box1, box2, periodic, masked)
             met += m
         else:
             sx, sy, sz, srel, worst, m, moved = _cell_sums(s, x, y, z, r, worst, parts, grid,
@@ -1051,18 +1109,18 @@ def _plan_parts(order_slots, nbr_start, nbr_len, nbr, own, rank, npred, done, st
 
 @kernel_nogil
 def _sweep_part(base, lo, hi, parts, grid, box, periodic, stats, half_skin, lists, work,
-                epoch):
+                epoch, masked):
     """:func:`_sweep_part_body`, compiled apart for walls and for a periodic box."""
     if periodic:
         return _sweep_part_body(base, lo, hi, parts, grid, box, True, stats, half_skin, lists,
-                                work, epoch)
+                                work, epoch, masked)
     return _sweep_part_body(base, lo, hi, parts, grid, box, False, stats, half_skin, lists,
-                            work, epoch)
+                            work, epoch, masked)
 
 
 @njit(cache=True, inline="always")
 def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin, lists,
-                     work, epoch):
+                     work, epoch, masked):
     """The sweep of :func:`_sweep` (list path) for the particles ``plan[lo:hi]`` of the part
     of the plan that starts at ``base`` (:func:`_plan_parts`), in its order: with the other
     part run at the same time by another thread (or before or after it), the result of the
@@ -1141,7 +1199,7 @@ def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin,
         r = rad[s]
         sx, sy, sz, srel, worst, m, moved = _list_sums(s, x, y, z, r, worst, pos, rad,
                                                        nbr_start, nbr_len, nbr, box0, box1,
-                                                       box2, periodic)
+                                                       box2, periodic, masked)
         met += m
         srel_t[rs] = srel
         if moved > 0:
@@ -1279,7 +1337,7 @@ def _measure_body(parts, grid, box, periodic, bufs, stats, part, use_lists, list
             # cells' path below, in the same order.
             _, _, _, total, worst, m, _ = _list_sums(s, pos[s, 0], pos[s, 1], pos[s, 2], r,
                                                      worst, pos, rad, nbr_start, nbr_len, nbr,
-                                                     box0, box1, box2, periodic)
+                                                     box0, box1, box2, periodic, False)
             met += m
         else:
             m = _collect(s, pos[s, 0], pos[s, 1], pos[s, 2], r, 0.0, parts, grid, box,
@@ -1474,7 +1532,7 @@ def _grow_body(start, order_ids, parts, grid, box, periodic, bufs, caps, search,
         out[0] += 1
         if use_lists:  # a new radius: the lists that hold it were made for the old one
             # The budgets scale with the radii: reach as far as the largest radius now.
-            extra = max(mark_extra, 2.0 * half_skin * lvl_rmax.max())
+            extra = max(mark_extra, 2.0 * half_skin * _largest(lvl_rmax))
             if mode[s] == LISTED:
                 _relist(s, half_skin, parts, grid, box, periodic, bufs, lists, extra)
             else:
@@ -1623,6 +1681,10 @@ class CellGrid:
     #: on (:data:`PREFETCH_FAR` ...) from this many particles on; below, the data are in the
     #: caches (at 2x10^4 it made no difference; at 10^5 such a sweep took 0.8 of its time).
     PREFETCH_MIN_N = 50_000
+    #: The list sums test the neighbours without a branch (:func:`_list_sums`, ``masked``)
+    #: while the overlaps met in the last sweep were fewer than this fraction of the listed
+    #: neighbours.
+    MASK_HIT_FRACTION = 0.65
 
     def __init__(self, centres, radii, box, *, periodic: bool,
                  max_levels: int = MAX_LEVELS, skin: float = 0.1) -> None:
@@ -1645,6 +1707,8 @@ class CellGrid:
                        np.zeros(1, np.int64))
         self.lists = False
         self.calm = False  # whether the last sweep moved few particles beyond their budget
+        self.masked = False  # whether the list sums test without a branch (MASK_HIT_FRACTION)
+        self._entries = 0  # listed neighbours, all lists, when they were made
         self.list_builds = 0
         self.rebuilds = -1
         self.schedule = True  # whether sweeps may run in the memory-friendly order
@@ -1726,6 +1790,7 @@ class CellGrid:
             self._lists = (old[0], old[1], np.empty(2 * old[2].size, np.int32), old[3],
                            old[4], old[5])
         self._lists[5][0] = 0  # none marked
+        self._entries = int(self._lists[1].sum())
         self.lists = True
         self.list_builds += 1
         self._plan_for = None
@@ -1794,7 +1859,8 @@ class CellGrid:
         while t < n:
             t, status = _sweep(t, order_slots, self._parts, self._grid, self.box,
                                self.periodic, self._bufs, stats, self.half_skin, self.lists,
-                               self._lists, self._mark_extra, n >= self.PREFETCH_MIN_N)
+                               self._lists, self._mark_extra, n >= self.PREFETCH_MIN_N,
+                               self.masked)
             if status == OVERFLOW:
                 lists = self.lists
                 self.rebuild()
@@ -1815,6 +1881,7 @@ class CellGrid:
     def _finish_sweep(self, stats) -> tuple[float, float, int]:
         n = self.n_particles
         self.calm = stats[3] <= self.LIST_CALM_LIMIT * n
+        self.masked = stats[2] < self.MASK_HIT_FRACTION * self._entries
         self.long_moves = int(stats[4])
         return float(stats[0]), float(stats[1]), int(stats[2])
 
@@ -1888,7 +1955,7 @@ class CellGrid:
         while True:
             t, status = _sweep_part(lo, t, hi, self._parts, self._grid, self.box, self.periodic,
                                     stats, self.half_skin, self._lists, self._work,
-                                    self._epoch)
+                                    self._epoch, self.masked)
             if status != WAITING:
                 stats[5] = t
                 return status
