@@ -2,7 +2,8 @@
 
 Run on demand (not a test)::
 
-    python benchmarks/bench_packing.py speed        # 3 000, 2x10^4, 10^5 equal spheres to 1e-4
+    python benchmarks/bench_packing.py speed        # 3 000, 2x10^4, 10^5 equal spheres to 1e-4;
+                                                    # 10^5 again with rounds enough to converge
     python benchmarks/bench_packing.py scaling      # cost per sweep against N, 10^4 ... 10^6
     python benchmarks/bench_packing.py whole        # whole relaxations against N, to 10^6
     python benchmarks/bench_packing.py reference    # speed-up against the O(N^2) reading
@@ -118,10 +119,25 @@ def speed(args) -> None:
         from solderpaste.packing._kernels import sweep_threads
 
         parts = 2 if n >= CellGrid.THREAD_MIN_N and sweep_threads() >= 2 else 1
+        if parts == 1 and n < CellGrid.SCHEDULE_MIN_N:
+            how = "sweeps in the random order"
+        else:
+            how = f"planned sweeps in {parts} thread{'s' if parts > 1 else ''}"
         print(f"N = {n:>7d}: {min(times):8.2f} s (best of {repeats}; target {target:g} s; "
-              f"planned sweeps in {parts} thread{'s' if parts > 1 else ''}), "
-              + outcome(n, min(times), final, hist))
+              f"{how}), " + outcome(n, min(times), final, hist))
         sys.stdout.flush()
+    # The thesis' 30 rounds end short of the tolerance from about 10^5 particles on (the
+    # overlaps relax more slowly in a larger packing): the same packing with rounds enough.
+    n = 100_000
+    rounds = 60
+    rng = np.random.default_rng(0)
+    state = generate_collective(np.ones(n), rng, boundary="walls")
+    start = time.perf_counter()
+    final, hist = RelocationAlgorithm(max_rounds=rounds).relax(state, rng, tolerance=1e-4)
+    elapsed = time.perf_counter() - start
+    print(f"N = {n:>7d}: {elapsed:8.2f} s with up to {rounds} rounds "
+          f"({hist.counters.get('rounds')} run, {hist.counters.get('expansions')} "
+          "expansions), " + outcome(n, elapsed, final, hist))
 
 
 def sweep_cost(n: int, seed: int = 0, sweeps: int = 40) -> tuple[float, float, int]:

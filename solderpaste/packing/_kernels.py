@@ -643,19 +643,40 @@ def _cell_sums(s, x, y, z, r, worst, parts, grid, box, periodic, bufs):
     moved = 0
     for q in range(m):
         v = order[q]
-        d = ov_v[v, 3]
-        rr = ov_v[v, 4]
-        rel = (rr - d) / r
-        srel += rel
-        if rel > worst:
-            worst = rel
-        if d > 0.0:  # coincident centres give no direction to move in (Appendix 1)
-            g = (rr - d) / d
-            sx += ov_v[v, 0] * g
-            sy += ov_v[v, 1] * g
-            sz += ov_v[v, 2] * g
-            moved += 1
+        sx, sy, sz, srel, worst, moved = _add_touch(ov_v[v, 0], ov_v[v, 1], ov_v[v, 2],
+                                                    ov_v[v, 3], r, ov_v[v, 4], sx, sy, sz,
+                                                    srel, worst, moved)
     return sx, sy, sz, srel, worst, m, moved
+
+
+@njit(cache=True, inline="always")
+def _add_touch(dx, dy, dz, d, r, rr, sx, sy, sz, srel, worst, moved):
+    """Add an overlapping neighbour at ``(dx, dy, dz)`` from the centre, at distance ``d``
+    below the contact distance ``rr``, to a relocation's sums (5.19), (5.20): the relative
+    overlap, the largest, and the move to where the two would just touch."""
+    rel = (rr - d) / r
+    srel += rel
+    if rel > worst:
+        worst = rel
+    if d > 0.0:  # coincident centres give no direction to move in (Appendix 1)
+        g = (rr - d) / d
+        sx += dx * g
+        sy += dy * g
+        sz += dz * g
+        moved += 1
+    return sx, sy, sz, srel, worst, moved
+
+
+@njit(cache=True, inline="always")
+def _add_overlap(dx, dy, dz, d2, r, rr, sx, sy, sz, srel, worst, met, moved):
+    """:func:`_add_touch` for a listed neighbour (``d2`` the squared distance) if it
+    overlaps."""
+    d = math.sqrt(d2)
+    if d < rr:
+        met += 1
+        sx, sy, sz, srel, worst, moved = _add_touch(dx, dy, dz, d, r, rr, sx, sy, sz, srel,
+                                                    worst, moved)
+    return sx, sy, sz, srel, worst, met, moved
 
 
 @njit(cache=True, inline="always")
@@ -691,19 +712,8 @@ def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, bo
             rr = r + rad[c]
             if d2 >= rr * rr * _REJECT:
                 continue
-            d = math.sqrt(d2)
-            if d < rr:
-                met += 1
-                rel = (rr - d) / r
-                srel += rel
-                if rel > worst:
-                    worst = rel
-                if d > 0.0:  # coincident centres give no direction to move in (Appendix 1)
-                    g = (rr - d) / d
-                    sx += dx * g
-                    sy += dy * g
-                    sz += dz * g
-                    moved += 1
+            sx, sy, sz, srel, worst, met, moved = _add_overlap(dx, dy, dz, d2, r, rr, sx, sy,
+                                                               sz, srel, worst, met, moved)
         return sx, sy, sz, srel, worst, met, moved
     while a < end:
         b = min(a + 64, end)
@@ -722,20 +732,9 @@ def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, bo
             dx = _image(x - pos[c, 0], box0, periodic)
             dy = _image(y - pos[c, 1], box1, periodic)
             dz = _image(z - pos[c, 2], box2, periodic)
-            rr = r + rad[c]
-            d = math.sqrt(dx * dx + dy * dy + dz * dz)
-            if d < rr:
-                met += 1
-                rel = (rr - d) / r
-                srel += rel
-                if rel > worst:
-                    worst = rel
-                if d > 0.0:
-                    g = (rr - d) / d
-                    sx += dx * g
-                    sy += dy * g
-                    sz += dz * g
-                    moved += 1
+            sx, sy, sz, srel, worst, met, moved = _add_overlap(
+                dx, dy, dz, dx * dx + dy * dy + dz * dz, r, r + rad[c], sx, sy, sz, srel,
+                worst, met, moved)
         a = b
     return sx, sy, sz, srel, worst, met, moved
 
