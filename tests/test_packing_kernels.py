@@ -91,18 +91,15 @@ def sweep_reference(centres, radii, box, periodic, order):
     return x, stats
 
 
-@pytest.mark.parametrize("masked", [False, True])
 @pytest.mark.parametrize("ahead", [False, True])
 @pytest.mark.parametrize("periodic", [False, True])
 @pytest.mark.parametrize("skin", [0.0, 0.1])
-def test_sweeps_equal_the_plain_reading_bit_for_bit(periodic, skin, ahead, masked, monkeypatch):
+def test_sweeps_equal_the_plain_reading_bit_for_bit(periodic, skin, ahead, monkeypatch):
     # ahead: the random-order sweep asks for the data of the particles a few places on (from
     # 50 000 particles; forced here at 120): a hint to the caches that changes nothing.
-    # masked: the list sums test the neighbours in a pass without branches, then sum the
-    # overlapping ones (where fewer than MASK_HIT_FRACTION overlap; forced on and off here).
+    # With lists (skin > 0) the sums run without branches, in vector loops (_list_sums).
     if ahead:
         monkeypatch.setattr(CellGrid, "PREFETCH_MIN_N", 0)
-    monkeypatch.setattr(CellGrid, "MASK_HIT_FRACTION", 1e9 if masked else 0.0)
     rng = np.random.default_rng(8)
     centres, radii, box = random_state(rng, 120, spread=0.25, periodic=periodic, density=0.75)
     grid = CellGrid(centres, radii, box, periodic=periodic, skin=skin)
@@ -114,15 +111,13 @@ def test_sweeps_equal_the_plain_reading_bit_for_bit(periodic, skin, ahead, maske
         x, stats = sweep_reference(x, radii, box, periodic, order)
         assert (total, worst, met) == tuple(stats)
         np.testing.assert_array_equal(grid.centres(), x)
-    assert grid.masked == (masked and skin > 0.0)
+    assert grid.lists == (skin > 0.0)
 
 
 @pytest.mark.parametrize("periodic", [False, True])
-def test_masked_list_sums_of_lists_longer_than_a_mask_equal_the_plain_reading(periodic,
-                                                                              monkeypatch):
-    # The branch-free pass tests up to 64 listed neighbours at a time: three spheres of
-    # radius 7 among 400 of radius about 1 list some 80 to 100 each, in two runs of 64.
-    monkeypatch.setattr(CellGrid, "MASK_HIT_FRACTION", 1e9)
+def test_sweep_list_sums_of_lists_longer_than_a_run_equal_the_plain_reading(periodic):
+    # The sweeps' list sums take up to LIST_RUN (64) listed neighbours at a time: three
+    # spheres of radius 7 among 400 of radius about 1 list some 80 to 100 each, in two runs.
     rng = np.random.default_rng(12)
     radii = np.concatenate([np.full(3, 7.0), np.exp(rng.normal(0.0, 0.1, 400))])
     box = np.full(3, (4.0 / 3.0 * np.pi * np.sum(radii ** 3) / 0.7) ** (1 / 3))
@@ -136,8 +131,8 @@ def test_masked_list_sums_of_lists_longer_than_a_mask_equal_the_plain_reading(pe
         x, stats = sweep_reference(x, radii, box, periodic, order)
         assert (total, worst, met) == tuple(stats)
         np.testing.assert_array_equal(grid.centres(), x)
-    assert grid.masked and grid.lists
-    assert grid._lists[1].max() > 64  # the largest lists in two runs
+    assert grid.lists
+    assert grid._lists[1].max() > _kernels.LIST_RUN  # the largest lists in two runs
 
 
 def test_lists_and_cells_give_the_same_sweeps_through_a_disturbance_and_growth():
@@ -314,3 +309,12 @@ def test_the_kernels_run_without_reference_counts():
                  "_sort_by_id", "_finish_parts", "_displace"):
         assert getattr(_kernels, name).targetoptions.get("_nrt") is False, name
     assert _kernels._build.targetoptions.get("_nrt", True) is not False  # it allocates
+
+
+def test_the_sweeps_divide_without_a_zero_check():
+    # numba's default (Python) error model tests every float division for a zero divisor and
+    # so keeps the branch-free list sums from becoming a vector loop: the two sweeps take
+    # numpy's (their divisions are all guarded; the sweeps equal the plain reading above).
+    for name in ("_sweep", "_sweep_part"):
+        assert getattr(_kernels, name).targetoptions.get("error_model") == "numpy", name
+    assert _kernels._relist.targetoptions.get("error_model", "python") == "python"

@@ -89,7 +89,6 @@ import numpy as np
 from llvmlite import ir as llvm_ir
 from numba import njit
 from numba.core import cgutils, types
-from numba.cpython.unsafe.numbers import trailing_zeros
 from numba.extending import intrinsic
 
 __all__ = ["CellGrid", "MAX_LEVELS", "sweep_threads"]
@@ -119,6 +118,11 @@ def _borrowing_options() -> dict:
 kernel = njit(cache=True, **_borrowing_options())
 #: The same, releasing the GIL (the kernels a second thread runs).
 kernel_nogil = njit(cache=True, nogil=True, **_borrowing_options())
+#: The sweeps: as :data:`kernel` and :data:`kernel_nogil`, with numpy's error model (a float
+#: division by zero gives inf or nan instead of raising: every division of theirs is guarded,
+#: and without the check the branch-free list sums compile to a vector loop).
+sweep_kernel = njit(cache=True, error_model="numpy", **_borrowing_options())
+sweep_kernel_nogil = njit(cache=True, nogil=True, error_model="numpy", **_borrowing_options())
 
 
 def sweep_threads() -> int:
@@ -141,6 +145,8 @@ MAX_LEVELS = 12
 #: A rejection test that is cheap and never rejects a true overlap: a pair with
 #: ``sqrt(d2) < rr`` has ``d2 < rr^2 (1 + 4 eps)``.
 _REJECT = 1.0 + 1e-9
+#: Listed neighbours a sweep's list sums take per run (the length of their scratch).
+LIST_RUN = 64
 #: Status codes of the kernels.
 OK, OVERFLOW, NONPOSITIVE, ABORTED, WAITING = 0, 1, 2, 3, 4
 #: Turns a thread of a planned sweep spins on a neighbour in the other part before it
@@ -681,18 +687,19 @@ def _add_overlap(dx, dy, dz, d2, r, rr, sx, sy, sz, srel, worst, met, moved):
 
 @njit(cache=True, inline="always")
 def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, box1, box2,
-               periodic, masked):
+               periodic, vector, scratch):
     """The sums of :func:`_cell_sums` over the neighbour list of slot ``s``: the list is in
     increasing id, so the sums are taken as it comes, as the plain reading does. Shared by
     the sweep in the sweep order, the planned sweep and the overlap measure (inlined).
 
-    Two readings of the same sums, to the bit. With ``masked``, in two passes over each run
-    of up to 64 entries: the first tests every entry against the contact distance and sets
-    a bit per overlap, without a branch; the second takes the set bits in order and sums
-    those entries. Where about half the listed neighbours overlap (a packing near its
-    tolerance), whether the next one does is a coin toss the processor cannot predict, and
-    the branch of the plain loop costs more than the second pass; where most overlap (early
-    in a relaxation) the plain loop is the cheaper (see :attr:`CellGrid.MASK_HIT_FRACTION`).
+    Two readings of the same sums, to the bit. The sweeps' (``vector``, with ``scratch`` of
+    shape (4, LIST_RUN)) take the list in runs of up to :data:`LIST_RUN` entries: a loop
+    without a branch computes every entry's terms — its relative overlap and move, or exact
+    zeros where it does not overlap — into the scratch (the compiler makes it a vector loop,
+    8 entries at a time with AVX-512), and a second loop sums them in list order (a zero
+    changes no sum: none of them can be -0.0). In a packing near its tolerance about half of
+    the listed neighbours overlap, and the plain loop's test, a coin toss to the processor's
+    branch predictor, costs more than computing every entry. The measure takes the plain loop.
     """
     sx = 0.0
     sy = 0.0
@@ -702,7 +709,7 @@ def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, bo
     moved = 0
     a = nbr_start[s]
     end = a + nbr_len[s]
-    if not masked:
+    if not vector:
         for q in range(a, end):
             c = nbr[q]
             dx = _image(x - pos[c, 0], box0, periodic)
@@ -716,25 +723,37 @@ def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, bo
                                                                sz, srel, worst, met, moved)
         return sx, sy, sz, srel, worst, met, moved
     while a < end:
-        b = min(a + 64, end)
-        mask = np.uint64(0)
+        b = min(a + LIST_RUN, end)
+        # Every entry of the run, without a branch (a vector loop): its terms, or zeros.
         for q in range(a, b):
             c = nbr[q]
             dx = _image(x - pos[c, 0], box0, periodic)
             dy = _image(y - pos[c, 1], box1, periodic)
             dz = _image(z - pos[c, 2], box2, periodic)
+            d2 = dx * dx + dy * dy + dz * dz
             rr = r + rad[c]
-            hit = dx * dx + dy * dy + dz * dz < rr * rr * _REJECT
-            mask |= (np.uint64(1) if hit else np.uint64(0)) << np.uint64(q - a)
-        while mask != np.uint64(0):
-            c = nbr[a + np.int64(trailing_zeros(mask))]
-            mask &= mask - np.uint64(1)
-            dx = _image(x - pos[c, 0], box0, periodic)
-            dy = _image(y - pos[c, 1], box1, periodic)
-            dz = _image(z - pos[c, 2], box2, periodic)
-            sx, sy, sz, srel, worst, met, moved = _add_overlap(
-                dx, dy, dz, dx * dx + dy * dy + dz * dz, r, r + rad[c], sx, sy, sz, srel,
-                worst, met, moved)
+            d = math.sqrt(d2)
+            hit = (d2 < rr * rr * _REJECT) & (d < rr)
+            away = hit & (d > 0.0)
+            ov = rr - d
+            rel = ov / r if hit else 0.0
+            g = ov / d if away else 0.0
+            k = q - a
+            scratch[0, k] = rel
+            scratch[1, k] = dx * g
+            scratch[2, k] = dy * g
+            scratch[3, k] = dz * g
+            met += 1 if hit else 0
+            moved += 1 if away else 0
+        # The sums in list order: a miss adds an exact zero.
+        for k in range(b - a):
+            rel = scratch[0, k]
+            srel += rel
+            if rel > worst:
+                worst = rel
+            sx += scratch[1, k]
+            sy += scratch[2, k]
+            sz += scratch[3, k]
         a = b
     return sx, sy, sz, srel, worst, met, moved
 
@@ -750,21 +769,21 @@ def _keep(stats, a, b, c, d, e):
 
 
 # -- the relocation sweep (5.19), (5.20) ---------------------------------------------------------
-@kernel
+@sweep_kernel
 def _sweep(start, order_slots, parts, grid, box, periodic, bufs, stats, half_skin, use_lists,
-           lists, mark_extra, ahead, masked):
+           lists, mark_extra, ahead, scratch):
     """One Gauss-Seidel sweep (see :func:`_sweep_body`), compiled apart for walls and for a
     periodic box: the boundary test then folds away from the inner loops."""
     if periodic:
         return _sweep_body(start, order_slots, parts, grid, box, True, bufs, stats, half_skin,
-                           use_lists, lists, mark_extra, ahead, masked)
+                           use_lists, lists, mark_extra, ahead, scratch)
     return _sweep_body(start, order_slots, parts, grid, box, False, bufs, stats, half_skin,
-                       use_lists, lists, mark_extra, ahead, masked)
+                       use_lists, lists, mark_extra, ahead, scratch)
 
 
 @njit(cache=True, inline="always")
 def _sweep_body(start, order_slots, parts, grid, box, periodic, bufs, stats, half_skin,
-                use_lists, lists, mark_extra, ahead, masked):
+                use_lists, lists, mark_extra, ahead, scratch):
     """One Gauss-Seidel sweep in ``order_slots`` (the sweep order, as slots) from ``start``.
 
     Each particle moves to the mean of the positions at which it would just touch each
@@ -819,7 +838,8 @@ def _sweep_body(start, order_slots, parts, grid, box, periodic, bufs, stats, hal
         if use_lists and mode[s] == LISTED:
             sx, sy, sz, srel, worst, m, moved = _list_sums(s, x, y, z, r, worst, pos, rad,
                                                            nbr_start, nbr_len, nbr, box0,
-                                                           box1, box2, periodic, masked)
+                                                           box1, box2, periodic, True,
+                                                           scratch)
             met += m
         else:
             sx, sy, sz, srel, worst, m, moved = _cell_sums(s, x, y, z, r, worst, parts, grid,
@@ -1106,20 +1126,20 @@ def _plan_parts(order_slots, nbr_start, nbr_len, nbr, own, rank, npred, done, st
     return n0
 
 
-@kernel_nogil
+@sweep_kernel_nogil
 def _sweep_part(base, lo, hi, parts, grid, box, periodic, stats, half_skin, lists, work,
-                epoch, masked):
+                epoch, scratch):
     """:func:`_sweep_part_body`, compiled apart for walls and for a periodic box."""
     if periodic:
         return _sweep_part_body(base, lo, hi, parts, grid, box, True, stats, half_skin, lists,
-                                work, epoch, masked)
+                                work, epoch, scratch)
     return _sweep_part_body(base, lo, hi, parts, grid, box, False, stats, half_skin, lists,
-                            work, epoch, masked)
+                            work, epoch, scratch)
 
 
 @njit(cache=True, inline="always")
 def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin, lists,
-                     work, epoch, masked):
+                     work, epoch, scratch):
     """The sweep of :func:`_sweep` (list path) for the particles ``plan[lo:hi]`` of the part
     of the plan that starts at ``base`` (:func:`_plan_parts`), in its order: with the other
     part run at the same time by another thread (or before or after it), the result of the
@@ -1198,7 +1218,8 @@ def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin,
         r = rad[s]
         sx, sy, sz, srel, worst, m, moved = _list_sums(s, x, y, z, r, worst, pos, rad,
                                                        nbr_start, nbr_len, nbr, box0, box1,
-                                                       box2, periodic, masked)
+                                                       box2, periodic, True,
+                                                       scratch[0 if base == 0 else 1])
         met += m
         srel_t[rs] = srel
         if moved > 0:
@@ -1336,7 +1357,8 @@ def _measure_body(parts, grid, box, periodic, bufs, stats, part, use_lists, list
             # cells' path below, in the same order.
             _, _, _, total, worst, m, _ = _list_sums(s, pos[s, 0], pos[s, 1], pos[s, 2], r,
                                                      worst, pos, rad, nbr_start, nbr_len, nbr,
-                                                     box0, box1, box2, periodic, False)
+                                                     box0, box1, box2, periodic, False,
+                                                     ov_v)
             met += m
         else:
             m = _collect(s, pos[s, 0], pos[s, 1], pos[s, 2], r, 0.0, parts, grid, box,
@@ -1680,10 +1702,6 @@ class CellGrid:
     #: on (:data:`PREFETCH_FAR` ...) from this many particles on; below, the data are in the
     #: caches (at 2x10^4 it made no difference; at 10^5 such a sweep took 0.8 of its time).
     PREFETCH_MIN_N = 50_000
-    #: The list sums test the neighbours without a branch (:func:`_list_sums`, ``masked``)
-    #: while the overlaps met in the last sweep were fewer than this fraction of the listed
-    #: neighbours.
-    MASK_HIT_FRACTION = 0.65
 
     def __init__(self, centres, radii, box, *, periodic: bool,
                  max_levels: int = MAX_LEVELS, skin: float = 0.1) -> None:
@@ -1706,8 +1724,7 @@ class CellGrid:
                        np.zeros(1, np.int64))
         self.lists = False
         self.calm = False  # whether the last sweep moved few particles beyond their budget
-        self.masked = False  # whether the list sums test without a branch (MASK_HIT_FRACTION)
-        self._entries = 0  # listed neighbours, all lists, when they were made
+        self._scratch = np.empty((2, 4, LIST_RUN))  # the sweeps' list sums', per thread
         self.list_builds = 0
         self.rebuilds = -1
         self.schedule = True  # whether sweeps may run in the memory-friendly order
@@ -1789,7 +1806,6 @@ class CellGrid:
             self._lists = (old[0], old[1], np.empty(2 * old[2].size, np.int32), old[3],
                            old[4], old[5])
         self._lists[5][0] = 0  # none marked
-        self._entries = int(self._lists[1].sum())
         self.lists = True
         self.list_builds += 1
         self._plan_for = None
@@ -1859,7 +1875,7 @@ class CellGrid:
             t, status = _sweep(t, order_slots, self._parts, self._grid, self.box,
                                self.periodic, self._bufs, stats, self.half_skin, self.lists,
                                self._lists, self._mark_extra, n >= self.PREFETCH_MIN_N,
-                               self.masked)
+                               self._scratch[0])
             if status == OVERFLOW:
                 lists = self.lists
                 self.rebuild()
@@ -1880,7 +1896,6 @@ class CellGrid:
     def _finish_sweep(self, stats) -> tuple[float, float, int]:
         n = self.n_particles
         self.calm = stats[3] <= self.LIST_CALM_LIMIT * n
-        self.masked = stats[2] < self.MASK_HIT_FRACTION * self._entries
         self.long_moves = int(stats[4])
         return float(stats[0]), float(stats[1]), int(stats[2])
 
@@ -1954,7 +1969,7 @@ class CellGrid:
         while True:
             t, status = _sweep_part(lo, t, hi, self._parts, self._grid, self.box, self.periodic,
                                     stats, self.half_skin, self._lists, self._work,
-                                    self._epoch, self.masked)
+                                    self._epoch, self._scratch)
             if status != WAITING:
                 stats[5] = t
                 return status
