@@ -427,27 +427,25 @@ def _collect_body(s, x, y, z, reach, extra, parts, grid, box, periodic, bufs):
     nc = _gather_body(x, y, z, reach + extra, grid, periodic, cand)
     m = 0
     for q in range(nc):
+        # Without a branch (whether a candidate is near is a coin toss to the processor):
+        # each one is written at m, and m moves on past the near ones only.
         c = cand[q]
-        if c == s:
-            continue
         dx = _image(x - pos[c, 0], box[0], periodic)
         dy = _image(y - pos[c, 1], box[1], periodic)
         dz = _image(z - pos[c, 2], box[2], periodic)
         d2 = dx * dx + dy * dy + dz * dz
         rr = reach + rad[c]
         lim = rr + extra
-        if d2 >= lim * lim * _REJECT:
-            continue
         d = math.sqrt(d2)
-        if d < lim:
-            cand[m] = c  # m <= q: overwrites only candidates already looked at
-            ov_id[m] = ids[c]
-            ov_v[m, 0] = dx
-            ov_v[m, 1] = dy
-            ov_v[m, 2] = dz
-            ov_v[m, 3] = d
-            ov_v[m, 4] = rr
-            m += 1
+        near = (c != s) & (d2 < lim * lim * _REJECT) & (d < lim)
+        cand[m] = c  # m <= q: overwrites only candidates already looked at
+        ov_id[m] = ids[c]
+        ov_v[m, 0] = dx
+        ov_v[m, 1] = dy
+        ov_v[m, 2] = dz
+        ov_v[m, 3] = d
+        ov_v[m, 4] = rr
+        m += 1 if near else 0
     return m
 
 
