@@ -286,14 +286,24 @@ def test_cell_overflow_rebuilds_and_goes_on():
 @settings(max_examples=60, deadline=None)
 @given(ids=hs.lists(hs.integers(0, 10 ** 6), unique=True, max_size=300))
 def test_the_id_sort_orders_like_argsort(ids):
-    # Insertion up to 32 neighbours, a heap sort in place beyond (a large particle among many
-    # small ones); both allocate nothing.
+    # By counting ranks up to SORT_RANK_MAX neighbours, insertion up to 32, a heap sort in
+    # place beyond (a large particle among many small ones); none allocates.
     m = len(ids)
     ov_id = np.array(ids + [-1, -1], dtype=np.int64)
     order = np.full(m + 2, -7, dtype=np.int64)
     _sort_by_id(ov_id, m, order)
     np.testing.assert_array_equal(order[:m], np.argsort(np.array(ids, dtype=np.int64)))
     assert list(order[m:]) == [-7, -7]
+
+
+def test_the_id_sort_orders_like_argsort_on_either_side_of_each_method_s_limit():
+    rng = np.random.default_rng(5)
+    limit = _kernels.SORT_RANK_MAX
+    for m in sorted({0, 1, 2, limit - 1, limit, limit + 1, 31, 32, 33, 120}):
+        ids = rng.choice(10 ** 6, size=m, replace=False)
+        order = np.full(m, -7, dtype=np.int64)
+        _sort_by_id(ids.astype(np.int64), m, order)
+        np.testing.assert_array_equal(order, np.argsort(ids), err_msg=f"m = {m}")
 
 
 def test_the_kernels_run_without_reference_counts():

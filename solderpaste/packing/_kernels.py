@@ -147,6 +147,8 @@ MAX_LEVELS = 12
 _REJECT = 1.0 + 1e-9
 #: Listed neighbours a sweep's list sums take per run (the length of their scratch).
 LIST_RUN = 64
+#: Neighbour sets up to this size are sorted by id by counting ranks (see _sort_by_id).
+SORT_RANK_MAX = 24
 #: Status codes of the kernels.
 OK, OVERFLOW, NONPOSITIVE, ABORTED, WAITING = 0, 1, 2, 3, 4
 #: Turns a thread of a planned sweep spins on a neighbour in the other part before it
@@ -392,9 +394,9 @@ def _sift_down(key, order, top, end):
 
 @kernel
 def _sort_by_id(ov_id, m, order):
-    """``order[:m]`` = the indices 0..m-1 sorted by ``ov_id`` (ids are distinct): by
-    insertion up to 32, by a heap sort in place beyond (a large particle among many small
-    ones), allocating nothing."""
+    """``order[:m]`` = the indices 0..m-1 sorted by ``ov_id`` (ids are distinct): by rank up
+    to :data:`SORT_RANK_MAX`, by insertion up to 32, by a heap sort in place beyond (a large
+    particle among many small ones), allocating nothing."""
     for q in range(m):
         order[q] = q
     if m > 32:
@@ -403,6 +405,16 @@ def _sort_by_id(ov_id, m, order):
         for end in range(m - 1, 0, -1):
             order[0], order[end] = order[end], order[0]
             _sift_down(ov_id, order, 0, end)
+        return
+    if m <= SORT_RANK_MAX:
+        # Each one's place is the count of smaller ids: m * m comparisons without a branch
+        # (a vector loop) instead of an insertion sort's unpredictable ones.
+        for q in range(m):
+            key = ov_id[q]
+            rank = 0
+            for p in range(m):
+                rank += 1 if ov_id[p] < key else 0
+            order[rank] = q
         return
     for q in range(1, m):
         v = order[q]
