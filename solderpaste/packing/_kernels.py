@@ -68,13 +68,25 @@ grows marks its neighbourhood, and the unmarked particles are passed over withou
 at their data, with the result a look would give. :func:`_measure` visits the particles in
 slot order and adds their sums in increasing id.
 
+Branches
+--------
+Near its tolerance about half of a particle's listed neighbours overlap it, and whether the
+next one does is a coin toss to the processor's branch predictor: a mispredicted test cost a
+sweep of 3000 particles more than its arithmetic (perf, on the JIT code). The sweeps' list
+sums (:func:`_list_sums`) therefore compute every listed neighbour's terms, or exact zeros,
+in a loop without a branch that the compiler vectorises, and add them up in list order
+afterwards; the cell search keeps its near candidates by moving a write position instead of
+testing, and short neighbour sets are sorted by id by counting ranks. Each gives the plain
+reading's values to the bit.
+
 Agreement with the plain reading
 --------------------------------
 Every kernel sums the contributions of a particle's neighbours in increasing id, exactly as
 :mod:`solderpaste.packing.reference` does with its O(N^2) scan, and uses the same
-floating-point operations in the same order (no ``fastmath``), so the two readings, fed the
-same random numbers, give the same packing to the last bit on the machines we test (and to
-rounding in any case).
+floating-point operations in the same order (no ``fastmath``; a term of a neighbour that does
+not overlap is an exact zero, which changes no sum), so the two readings, fed the same random
+numbers, give the same packing to the last bit on the machines we test (and to rounding in
+any case).
 """
 
 from __future__ import annotations
