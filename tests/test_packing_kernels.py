@@ -91,6 +91,19 @@ def sweep_reference(centres, radii, box, periodic, order):
     return x, stats
 
 
+def sweeps_match_the_plain_reading(grid, x, radii, box, periodic, rng, sweeps):
+    """Run ``sweeps`` sweeps in fresh random orders on ``grid`` and on the plain reading from
+    the centres ``x``, each told that the last sweep was calm (lists from the first sweep on,
+    where the grid has a skin): the sums and the centres agree to the bit after every one."""
+    for _ in range(sweeps):
+        order = np.argsort(rng.random(radii.size))
+        grid.calm = True
+        total, worst, met = grid.sweep(order)
+        x, stats = sweep_reference(x, radii, box, periodic, order)
+        assert (total, worst, met) == tuple(stats)
+        np.testing.assert_array_equal(grid.centres(), x)
+
+
 @pytest.mark.parametrize("ahead", [False, True])
 @pytest.mark.parametrize("periodic", [False, True])
 @pytest.mark.parametrize("skin", [0.0, 0.1])
@@ -103,14 +116,7 @@ def test_sweeps_equal_the_plain_reading_bit_for_bit(periodic, skin, ahead, monke
     rng = np.random.default_rng(8)
     centres, radii, box = random_state(rng, 120, spread=0.25, periodic=periodic, density=0.75)
     grid = CellGrid(centres, radii, box, periodic=periodic, skin=skin)
-    x = centres.copy()
-    for _ in range(12):
-        order = np.argsort(rng.random(radii.size))
-        grid.calm = True  # lists from the first sweep on, where skin > 0
-        total, worst, met = grid.sweep(order)
-        x, stats = sweep_reference(x, radii, box, periodic, order)
-        assert (total, worst, met) == tuple(stats)
-        np.testing.assert_array_equal(grid.centres(), x)
+    sweeps_match_the_plain_reading(grid, centres.copy(), radii, box, periodic, rng, 12)
     assert grid.lists == (skin > 0.0)
 
 
@@ -123,14 +129,7 @@ def test_sweep_list_sums_of_lists_longer_than_a_run_equal_the_plain_reading(peri
     box = np.full(3, (4.0 / 3.0 * np.pi * np.sum(radii ** 3) / 0.7) ** (1 / 3))
     centres = rng.random((radii.size, 3)) * box
     grid = CellGrid(centres, radii, box, periodic=periodic)
-    x = centres.copy()
-    for _ in range(6):
-        order = np.argsort(rng.random(radii.size))
-        grid.calm = True
-        total, worst, met = grid.sweep(order)
-        x, stats = sweep_reference(x, radii, box, periodic, order)
-        assert (total, worst, met) == tuple(stats)
-        np.testing.assert_array_equal(grid.centres(), x)
+    sweeps_match_the_plain_reading(grid, centres.copy(), radii, box, periodic, rng, 6)
     assert grid.lists
     assert grid._lists[1].max() > _kernels.LIST_RUN  # the largest lists in two runs
 
@@ -206,14 +205,7 @@ def test_scheduled_sweeps_equal_the_plain_reading_bit_for_bit(periodic):
     for _ in range(200):  # until the moves are small: the scheduled order needs that
         grid.sweep(np.argsort(rng.random(radii.size)))
     grid.schedule = True
-    x = grid.centres()
-    for _ in range(30):
-        order = np.argsort(rng.random(radii.size))
-        grid.calm = True
-        total, worst, met = grid.sweep(order)
-        x, stats = sweep_reference(x, radii, box, periodic, order)
-        assert (total, worst, met) == tuple(stats)
-        np.testing.assert_array_equal(grid.centres(), x)
+    sweeps_match_the_plain_reading(grid, grid.centres(), radii, box, periodic, rng, 30)
     assert grid.scheduled > 10
 
 

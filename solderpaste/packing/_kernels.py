@@ -678,6 +678,15 @@ def _cell_sums(s, x, y, z, r, worst, parts, grid, box, periodic, bufs):
 
 
 @njit(cache=True, inline="always")
+def _separation(x, y, z, pos, c, box0, box1, box2, periodic):
+    """The nearest-image vector from slot ``c`` to ``(x, y, z)`` and its squared length."""
+    dx = _image(x - pos[c, 0], box0, periodic)
+    dy = _image(y - pos[c, 1], box1, periodic)
+    dz = _image(z - pos[c, 2], box2, periodic)
+    return dx, dy, dz, dx * dx + dy * dy + dz * dz
+
+
+@njit(cache=True, inline="always")
 def _add_touch(dx, dy, dz, d, r, rr, sx, sy, sz, srel, worst, moved):
     """Add an overlapping neighbour at ``(dx, dy, dz)`` from the centre, at distance ``d``
     below the contact distance ``rr``, to a relocation's sums (5.19), (5.20): the relative
@@ -734,10 +743,7 @@ def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, bo
     if not vector:
         for q in range(a, end):
             c = nbr[q]
-            dx = _image(x - pos[c, 0], box0, periodic)
-            dy = _image(y - pos[c, 1], box1, periodic)
-            dz = _image(z - pos[c, 2], box2, periodic)
-            d2 = dx * dx + dy * dy + dz * dz
+            dx, dy, dz, d2 = _separation(x, y, z, pos, c, box0, box1, box2, periodic)
             rr = r + rad[c]
             if d2 >= rr * rr * _REJECT:
                 continue
@@ -749,10 +755,7 @@ def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, bo
         # Every entry of the run, without a branch (a vector loop): its terms, or zeros.
         for q in range(a, b):
             c = nbr[q]
-            dx = _image(x - pos[c, 0], box0, periodic)
-            dy = _image(y - pos[c, 1], box1, periodic)
-            dz = _image(z - pos[c, 2], box2, periodic)
-            d2 = dx * dx + dy * dy + dz * dz
+            dx, dy, dz, d2 = _separation(x, y, z, pos, c, box0, box1, box2, periodic)
             rr = r + rad[c]
             d = math.sqrt(d2)
             hit = (d2 < rr * rr * _REJECT) & (d < rr)
