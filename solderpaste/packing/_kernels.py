@@ -1759,6 +1759,7 @@ class CellGrid:
         self._plan_for = None  # the sweep order (particle indices) the plan is made for
         self.long_moves = n  # the last sweep's moves beyond a quarter of the list budget
         self._work = None
+        self._own_for = None  # (rebuild, parts) the plans' parts were drawn for
         self._plan_parts = 0  # the parts the plan is made for
         self._n0 = n  # the particles of its first part
         self._epoch = 0  # planned sweeps run (the marks of the particles done)
@@ -1973,12 +1974,18 @@ class CellGrid:
         if self._plan_for is not order_ids or self._plan_parts != parts:
             w = self._work
             own = w[11]
-            if parts == 2:  # two halves of the box across its longest side
-                axis = int(np.argmax(self.box)) if self.SPLIT_AXIS is None else self.SPLIT_AXIS
-                x = self.pos[:, axis]
-                own[:] = x >= np.median(x)
-            else:
-                own[:] = 0
+            # The parts are drawn once per rebuild (which moves the slots), not per plan: any
+            # split gives the same sweep, and the particles move little between rebuilds
+            # (the median cost a third of a plan at 2x10^4).
+            if self._own_for != (self.rebuilds, parts):
+                if parts == 2:  # two halves of the box across its longest side
+                    axis = int(np.argmax(self.box)) if self.SPLIT_AXIS is None \
+                        else self.SPLIT_AXIS
+                    x = self.pos[:, axis]
+                    own[:] = x >= np.median(x)
+                else:
+                    own[:] = 0
+                self._own_for = (self.rebuilds, parts)
             self._n0 = _plan_parts(order_slots, self._lists[0], self._lists[1], self._lists[2],
                                    own, w[0], w[1], w[4], w[2], w[3], w[7])
             self._plan_for = order_ids
