@@ -89,11 +89,11 @@ def warm_up() -> None:
         st.contact_numbers(final)
 
 
-def relax_equal(n: int, seed: int, *, tolerance=1e-4, boundary="walls"):
+def relax_equal(n: int, seed: int, *, tolerance=1e-4, boundary="walls", algorithm=ALGORITHM):
     rng = np.random.default_rng(seed)
     state = generate_collective(np.ones(n), rng, boundary=boundary)
     start = time.perf_counter()
-    final, history = ALGORITHM.relax(state, rng, tolerance=tolerance)
+    final, history = algorithm.relax(state, rng, tolerance=tolerance)
     return time.perf_counter() - start, final, history
 
 
@@ -130,11 +130,7 @@ def speed(args) -> None:
     # overlaps relax more slowly in a larger packing): the same packing with rounds enough.
     n = 100_000
     rounds = 60
-    rng = np.random.default_rng(0)
-    state = generate_collective(np.ones(n), rng, boundary="walls")
-    start = time.perf_counter()
-    final, hist = RelocationAlgorithm(max_rounds=rounds).relax(state, rng, tolerance=1e-4)
-    elapsed = time.perf_counter() - start
+    elapsed, final, hist = relax_equal(n, 0, algorithm=RelocationAlgorithm(max_rounds=rounds))
     print(f"N = {n:>7d}: {elapsed:8.2f} s with up to {rounds} rounds "
           f"({hist.counters.get('rounds')} run, {hist.counters.get('expansions')} "
           "expansions), " + outcome(n, elapsed, final, hist))

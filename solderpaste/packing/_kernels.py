@@ -409,15 +409,6 @@ def _sort_by_id(ov_id, m, order):
     """``order[:m]`` = the indices 0..m-1 sorted by ``ov_id`` (ids are distinct): by rank up
     to :data:`SORT_RANK_MAX`, by insertion up to 32, by a heap sort in place beyond (a large
     particle among many small ones), allocating nothing."""
-    for q in range(m):
-        order[q] = q
-    if m > 32:
-        for top in range(m // 2 - 1, -1, -1):
-            _sift_down(ov_id, order, top, m)
-        for end in range(m - 1, 0, -1):
-            order[0], order[end] = order[end], order[0]
-            _sift_down(ov_id, order, 0, end)
-        return
     if m <= SORT_RANK_MAX:
         # Each one's place is the count of smaller ids: m * m comparisons without a branch
         # (a vector loop) instead of an insertion sort's unpredictable ones.
@@ -427,6 +418,15 @@ def _sort_by_id(ov_id, m, order):
             for p in range(m):
                 rank += 1 if ov_id[p] < key else 0
             order[rank] = q
+        return
+    for q in range(m):
+        order[q] = q
+    if m > 32:
+        for top in range(m // 2 - 1, -1, -1):
+            _sift_down(ov_id, order, top, m)
+        for end in range(m - 1, 0, -1):
+            order[0], order[end] = order[end], order[0]
+            _sift_down(ov_id, order, 0, end)
         return
     for q in range(1, m):
         v = order[q]
@@ -705,32 +705,21 @@ def _add_touch(dx, dy, dz, d, r, rr, sx, sy, sz, srel, worst, moved):
 
 
 @njit(cache=True, inline="always")
-def _add_overlap(dx, dy, dz, d2, r, rr, sx, sy, sz, srel, worst, met, moved):
-    """:func:`_add_touch` for a listed neighbour (``d2`` the squared distance) if it
-    overlaps."""
-    d = math.sqrt(d2)
-    if d < rr:
-        met += 1
-        sx, sy, sz, srel, worst, moved = _add_touch(dx, dy, dz, d, r, rr, sx, sy, sz, srel,
-                                                    worst, moved)
-    return sx, sy, sz, srel, worst, met, moved
-
-
-@njit(cache=True, inline="always")
 def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, box1, box2,
-               periodic, vector, scratch):
+               periodic, scratch):
     """The sums of :func:`_cell_sums` over the neighbour list of slot ``s``: the list is in
     increasing id, so the sums are taken as it comes, as the plain reading does. Shared by
     the sweep in the sweep order, the planned sweep and the overlap measure (inlined).
 
-    Two readings of the same sums, to the bit. The sweeps' (``vector``, with ``scratch`` of
-    shape (4, LIST_RUN)) take the list in runs of up to :data:`LIST_RUN` entries: a loop
-    without a branch computes every entry's terms — its relative overlap and move, or exact
-    zeros where it does not overlap — into the scratch (the compiler makes it a vector loop,
-    8 entries at a time with AVX-512), and a second loop sums them in list order (a zero
-    changes no sum: none of them can be -0.0). In a packing near its tolerance about half of
-    the listed neighbours overlap, and the plain loop's test, a coin toss to the processor's
-    branch predictor, costs more than computing every entry. The measure takes the plain loop.
+    The list is taken in runs of up to :data:`LIST_RUN` entries (``scratch`` has shape
+    (4, LIST_RUN), one per thread): a loop without a branch computes every entry's terms —
+    its relative overlap and move, or exact zeros where it does not overlap — into the
+    scratch, and a second loop sums them in list order (a zero changes no sum: none of them
+    can be -0.0), so the sums are the plain reading's to the bit. In a packing near its
+    tolerance about half of the listed neighbours overlap, and a loop that tested each one
+    lost more to the branch predictor than computing every entry costs; compiled with
+    numpy's error model (the sweeps), the first loop is a vector loop, 8 entries at a time
+    with AVX-512.
     """
     sx = 0.0
     sy = 0.0
@@ -740,16 +729,6 @@ def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, bo
     moved = 0
     a = nbr_start[s]
     end = a + nbr_len[s]
-    if not vector:
-        for q in range(a, end):
-            c = nbr[q]
-            dx, dy, dz, d2 = _separation(x, y, z, pos, c, box0, box1, box2, periodic)
-            rr = r + rad[c]
-            if d2 >= rr * rr * _REJECT:
-                continue
-            sx, sy, sz, srel, worst, met, moved = _add_overlap(dx, dy, dz, d2, r, rr, sx, sy,
-                                                               sz, srel, worst, met, moved)
-        return sx, sy, sz, srel, worst, met, moved
     while a < end:
         b = min(a + LIST_RUN, end)
         # Every entry of the run, without a branch (a vector loop): its terms, or zeros.
@@ -863,8 +842,7 @@ def _sweep_body(start, order_slots, parts, grid, box, periodic, bufs, stats, hal
         if use_lists and mode[s] == LISTED:
             sx, sy, sz, srel, worst, m, moved = _list_sums(s, x, y, z, r, worst, pos, rad,
                                                            nbr_start, nbr_len, nbr, box0,
-                                                           box1, box2, periodic, True,
-                                                           scratch)
+                                                           box1, box2, periodic, scratch)
             met += m
         else:
             sx, sy, sz, srel, worst, m, moved = _cell_sums(s, x, y, z, r, worst, parts, grid,
@@ -1243,7 +1221,7 @@ def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin,
         r = rad[s]
         sx, sy, sz, srel, worst, m, moved = _list_sums(s, x, y, z, r, worst, pos, rad,
                                                        nbr_start, nbr_len, nbr, box0, box1,
-                                                       box2, periodic, True,
+                                                       box2, periodic,
                                                        scratch[0 if base == 0 else 1])
         met += m
         srel_t[rs] = srel
@@ -1356,7 +1334,7 @@ def _displace(new_pos, parts, grid, box, periodic, bufs, half_skin, use_lists, l
 
 
 @njit(cache=True, inline="always")
-def _measure_body(parts, grid, box, periodic, bufs, stats, part, use_lists, lists):
+def _measure_body(parts, grid, box, periodic, bufs, stats, part, use_lists, lists, scratch):
     """The overlaps of the whole state: stats = (summed relative overlap over ordered pairs,
     maximum relative overlap, overlapping pairs).
 
@@ -1382,8 +1360,7 @@ def _measure_body(parts, grid, box, periodic, bufs, stats, part, use_lists, list
             # cells' path below, in the same order.
             _, _, _, total, worst, m, _ = _list_sums(s, pos[s, 0], pos[s, 1], pos[s, 2], r,
                                                      worst, pos, rad, nbr_start, nbr_len, nbr,
-                                                     box0, box1, box2, periodic, False,
-                                                     ov_v)
+                                                     box0, box1, box2, periodic, scratch)
             met += m
         else:
             m = _collect(s, pos[s, 0], pos[s, 1], pos[s, 2], r, 0.0, parts, grid, box,
@@ -1406,11 +1383,13 @@ def _measure_body(parts, grid, box, periodic, bufs, stats, part, use_lists, list
 
 
 @kernel
-def _measure(parts, grid, box, periodic, bufs, stats, part, use_lists, lists):
+def _measure(parts, grid, box, periodic, bufs, stats, part, use_lists, lists, scratch):
     # compiled apart for walls and for a periodic box (see _image)
     if periodic:
-        return _measure_body(parts, grid, box, True, bufs, stats, part, use_lists, lists)
-    return _measure_body(parts, grid, box, False, bufs, stats, part, use_lists, lists)
+        return _measure_body(parts, grid, box, True, bufs, stats, part, use_lists, lists,
+                             scratch)
+    return _measure_body(parts, grid, box, False, bufs, stats, part, use_lists, lists,
+                         scratch)
 
 
 # -- the Appendix 1 'grow' step -----------------------------------------------------------------
@@ -2050,7 +2029,7 @@ class CellGrid:
         overlapping pairs) of the current state."""
         stats = np.zeros(3)
         _measure(self._parts, self._grid, self.box, self.periodic, self._bufs, stats,
-                 self._part, self.lists, self._lists)
+                 self._part, self.lists, self._lists, self._scratch[0])
         return float(stats[0]), float(stats[1]), int(stats[2])
 
     def grow(self, order_ids, *, caps, search: float, divisor: float, max_contacts: int,
