@@ -68,13 +68,17 @@ def warm_up() -> None:
     rng = np.random.default_rng(0)
     # Every kernel, those of large packings (planned sweeps, the Z-order layout, the 'grow'
     # screen) included: forced on at 300 particles, with 'grow' from the first round.
+    # Two threads too (where the machine has them), with either plan: the walk through
+    # space, then each half of the box in the sweep order.
     limits = {name: getattr(CellGrid, name) for name in
-              ("SCHEDULE_MIN_N", "MORTON_MIN_N", "GROW_SCREEN_MIN_N")}
+              ("SCHEDULE_MIN_N", "MORTON_MIN_N", "GROW_SCREEN_MIN_N", "THREAD_MIN_N",
+               "SWEEP_ORDER_MAX_N")}
     short = RelocationAlgorithm(first_pass_blocks=2, blocks_per_round=3, grow_first_round=1)
     try:
         for name in limits:
             setattr(CellGrid, name, 0)
-        for boundary in ("walls", "periodic"):
+        for boundary, sweep_order in (("walls", 0), ("periodic", 0), ("walls", 10 ** 9)):
+            CellGrid.SWEEP_ORDER_MAX_N = sweep_order
             state = generate_collective(np.abs(rng.normal(1.0, 0.2, 300)) + 0.1, rng,
                                         boundary=boundary)
             final, _ = short.relax(state, rng, tolerance=1e-3, max_sweeps=800)
@@ -121,6 +125,8 @@ def speed(args) -> None:
         parts = 2 if n >= CellGrid.THREAD_MIN_N and sweep_threads() >= 2 else 1
         if parts == 1 and n < CellGrid.SCHEDULE_MIN_N:
             how = "sweeps in the random order"
+        elif parts == 2 and n < CellGrid.SWEEP_ORDER_MAX_N:
+            how = "sweeps in 2 threads, each half of the box in the random order"
         else:
             how = f"planned sweeps in {parts} thread{'s' if parts > 1 else ''}"
         print(f"N = {n:>7d}: {min(times):8.2f} s (best of {repeats}; target {target:g} s; "

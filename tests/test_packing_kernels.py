@@ -209,15 +209,24 @@ def test_scheduled_sweeps_equal_the_plain_reading_bit_for_bit(periodic):
     assert grid.scheduled > 10
 
 
-def test_a_scheduled_sweep_whose_particle_leaves_its_budget_gives_up_and_sweeps_in_order():
+class _RankedGrid(CellGrid):
+    # Two threads, each half of the box in the sweep order (by default from 10 000 to 50 000).
+    THREAD_MIN_N = 0
+    SWEEP_ORDER_MAX_N = 10 ** 9
+
+
+@pytest.mark.parametrize("kind", [_ScheduledGrid, _RankedGrid])
+def test_a_scheduled_sweep_whose_particle_leaves_its_budget_gives_up_and_sweeps_in_order(
+        kind, monkeypatch):
     # From the thesis' dense start the first moves exceed the list budgets: told that the last
     # sweep was calm, the grid tries the scheduled order, finds a particle leaving its budget,
     # puts the centres back and sweeps sequentially: the result is still the plain one.
     from solderpaste.core.relaxation import generate_collective
 
+    monkeypatch.setenv("SOLDERPASTE_THREADS", "2")
     rng = np.random.default_rng(0)
     state = generate_collective(np.ones(400), rng)
-    grid = _ScheduledGrid(state.centres, state.radii, state.box, periodic=False)
+    grid = kind(state.centres, state.radii, state.box, periodic=False)
     x = state.centres.copy()
     for _ in range(6):
         order = np.argsort(rng.random(400))
@@ -227,6 +236,7 @@ def test_a_scheduled_sweep_whose_particle_leaves_its_budget_gives_up_and_sweeps_
         assert (total, worst, met) == tuple(stats)
         np.testing.assert_array_equal(grid.centres(), x)
     assert grid.aborted > 0
+    assert (grid._ranked is not None) == (kind is _RankedGrid)
 
 
 @pytest.mark.parametrize("insertion", ["sorted", "as-printed"])

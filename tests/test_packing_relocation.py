@@ -54,24 +54,34 @@ def test_numba_and_plain_readings_give_the_same_packing(boundary, powder):
     assert h_fast.final_mean_overlap == pytest.approx(h_plain.final_mean_overlap, rel=1e-12)
 
 
-@pytest.mark.parametrize("threads", [1, 2])
+@pytest.mark.parametrize("threads, plan", [(1, "walk"), (2, "walk"), (2, "sweep order")])
 @pytest.mark.parametrize("boundary", ["walls", "periodic"])
 def test_the_readings_agree_when_the_sweeps_run_in_the_memory_friendly_order(boundary, threads,
-                                                                            monkeypatch):
+                                                                            plan, monkeypatch):
     # Large packings sweep along a plan, each particle once its earlier neighbours are done
-    # (from 50 000 particles, or in two threads sharing the box from 10 000), and 'grow'
-    # screens the particles first (8000 and up); forced here at 200, the packing is the
-    # plain reading's, whichever thread ran which particle when.
+    # (from 50 000 particles a walk through space, in one thread or in two sharing the box);
+    # from 10 000 to 50 000 two threads share the box, each half in the sweep order itself;
+    # 'grow' screens the particles first (8000 and up). Forced here at 200, the packing is
+    # the plain reading's, whichever thread ran which particle when.
     planned = []
     may = CellGrid._may_schedule
+    ranked = plan == "sweep order"
 
     def counting(self, *args):
         ok = may(self, *args)
-        planned.append(ok and self._plan_parts == threads and 0 < self._n0 <= 200)
+        planned.append(ok and self._plan_parts == threads and 0 < self._n0 <= 200
+                       and (self._ranked is not None) == ranked)
+        if ok and ranked:  # every particle listed across the halves waits where it must
+            start, length, nbr = self._lists[:3]
+            own, cross = self._work[11], self._work[7]
+            across = [bool(np.any(own[nbr[start[s]:start[s] + length[s]]] != own[s]))
+                      for s in range(self.n_particles)]
+            assert np.all(cross[across] == 1)
         return ok
 
     monkeypatch.setenv("SOLDERPASTE_THREADS", str(threads))
     monkeypatch.setattr(CellGrid, "SCHEDULE_MIN_N", 0)
+    monkeypatch.setattr(CellGrid, "SWEEP_ORDER_MAX_N", 10 ** 9 if ranked else 0)
     monkeypatch.setattr(CellGrid, "THREAD_MIN_N", 0)
     monkeypatch.setattr(CellGrid, "MORTON_MIN_N", 0)
     monkeypatch.setattr(CellGrid, "GROW_SCREEN_MIN_N", 0)
@@ -88,12 +98,14 @@ def test_the_readings_agree_when_the_sweeps_run_in_the_memory_friendly_order(bou
     np.testing.assert_array_equal(h_fast.overlap_count, h_plain.overlap_count)
 
 
-def test_two_threads_give_the_packing_of_one_to_the_bit(monkeypatch):
+@pytest.mark.parametrize("plan", ["walk", "sweep order"])
+def test_two_threads_give_the_packing_of_one_to_the_bit(plan, monkeypatch):
     # 2000 particles in a periodic box (the halves meet on two seams), relaxed until the
     # sweeps run along plans: the same packing, bit for bit, in one thread and in two (and
-    # the two really shared the plans).
+    # the two really shared the plans: walks through space, or each half in the sweep order).
     monkeypatch.setattr(CellGrid, "THREAD_MIN_N", 0)
     monkeypatch.setattr(CellGrid, "SCHEDULE_MIN_N", 0)
+    monkeypatch.setattr(CellGrid, "SWEEP_ORDER_MAX_N", 0)
     monkeypatch.setenv("SOLDERPASTE_THREADS", "1")
     rng = np.random.default_rng(12)
     state = generate_collective(np.abs(rng.normal(1.0, 0.1, 2000)), rng, boundary="periodic")
@@ -112,9 +124,12 @@ def test_two_threads_give_the_packing_of_one_to_the_bit(monkeypatch):
     results = {}
     for threads in (1, 2):
         monkeypatch.setenv("SOLDERPASTE_THREADS", str(threads))
+        if threads == 2 and plan == "sweep order":
+            monkeypatch.setattr(CellGrid, "SWEEP_ORDER_MAX_N", 10 ** 9)
         results[threads] = algorithm.relax(start, np.random.default_rng(4), tolerance=1e-4)
         grid = grids[-1]
         assert grid.scheduled > 50 and grid._plan_parts == threads
+        assert (grid._ranked is not None) == (threads == 2 and plan == "sweep order")
         assert grid._n0 == (2000 if threads == 1 else 1000)
     assert np.array_equal(results[1][0].centres, results[2][0].centres)
     assert np.array_equal(results[1][1].mean_overlap, results[2][1].mean_overlap)

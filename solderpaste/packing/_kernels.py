@@ -898,11 +898,14 @@ def _drifted(s, pos, rad, x_list, mode, box0, box1, box2, periodic, limit):
 
 @njit(cache=True, inline="always")
 def _relist_drifted_body(parts, grid, box, periodic, bufs, half_skin, lists, mark_extra, limit,
-                         most):
+                         most, keep_cross, own, cross):
     """Re-list every listed slot farther than ``limit`` radii from its list position (in slot
     order: only the lists change, not the packing) and return how many; but if there are
     more than ``most``, none, and return ``-how many`` (all the lists are cheaper made anew
-    than that many one by one, as after a disturbance)."""
+    than that many one by one, as after a disturbance). With ``keep_cross``, ``cross``
+    (:func:`_cross_parts`) stays true for the parts ``own``: a pair a re-listing makes across
+    them sets it for both (a pair it drops leaves it set, which costs a look, not a
+    result)."""
     pos, rad = parts[0], parts[1]
     x_list, mode = lists[3], lists[4]
     box0 = box[0]
@@ -915,20 +918,29 @@ def _relist_drifted_body(parts, grid, box, periodic, bufs, half_skin, lists, mar
     if count > most:
         return -count
     if count > 0:
+        nbr_start, nbr_len, nbr = lists[0], lists[1], lists[2]
         for s in range(pos.shape[0]):
             if _drifted(s, pos, rad, x_list, mode, box0, box1, box2, periodic, limit):
                 _relist(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra)
+                if keep_cross and mode[s] == LISTED:
+                    hs = own[s]
+                    for p in range(nbr_start[s], nbr_start[s] + nbr_len[s]):
+                        c = nbr[p]
+                        d = own[c] ^ hs
+                        cross[s] |= d
+                        cross[c] |= d
     return count
 
 
 @kernel
-def _relist_drifted(parts, grid, box, periodic, bufs, half_skin, lists, mark_extra, limit, most):
+def _relist_drifted(parts, grid, box, periodic, bufs, half_skin, lists, mark_extra, limit, most,
+                    keep_cross, own, cross):
     # compiled apart for walls and for a periodic box (see _image)
     if periodic:
         return _relist_drifted_body(parts, grid, box, True, bufs, half_skin, lists, mark_extra,
-                                    limit, most)
+                                    limit, most, keep_cross, own, cross)
     return _relist_drifted_body(parts, grid, box, False, bufs, half_skin, lists, mark_extra, limit,
-                                most)
+                                most, keep_cross, own, cross)
 
 
 def _item_pointer(context, builder, sig, args):
@@ -1127,6 +1139,47 @@ def _plan_parts(order_slots, nbr_start, nbr_len, nbr, own, rank, npred, done, st
                                            nbr_len, nbr, stack, plan, top0, top1, n, n)
                     fill1 += 1
     return n0
+
+
+@kernel
+def _rank_parts(order_slots, own, rank, plan):
+    """The plan of :func:`_plan_parts` without its walk through space: each part's particles
+    in the sweep order itself (``plan[:n0]`` those of part 0, ``plan[n0:]`` those of part 1),
+    and ``cross[slot]`` whether a particle of the other part is in its list. Returns ``n0``.
+
+    Each part then runs in the sweep order, so it reads its own part's centres as the sweep
+    does; a particle with a neighbour across waits for those of them that come before it,
+    and those that come after it wait for it, so the two parts give the sweep's result. It
+    costs a pass over the order and one over the lists instead of a plan's walk (a plan cost
+    about twice a sweep of two threads at 2x10^4), and it does not depend on the lists: only
+    ``cross`` must be made again when they change."""
+    n = order_slots.shape[0]
+    n0 = 0
+    for s in range(n):
+        n0 += 1 - own[s]
+    fill0 = 0
+    fill1 = n0
+    for t in range(n):
+        s = order_slots[t]
+        rank[s] = t
+        h = own[s]
+        at = fill0 + h * (fill1 - fill0)  # no branch: the part is random along the order
+        plan[at] = s
+        fill0 += 1 - h
+        fill1 += h
+    return n0
+
+
+@kernel
+def _cross_parts(nbr_start, nbr_len, nbr, own, cross):
+    """``cross[slot]``: whether the list of the particle holds one of the other part."""
+    n = own.shape[0]
+    for s in range(n):
+        hs = own[s]
+        other = 0
+        for p in range(nbr_start[s], nbr_start[s] + nbr_len[s]):
+            other |= own[nbr[p]] ^ hs
+        cross[s] = other
 
 
 @sweep_kernel_nogil
@@ -1693,6 +1746,10 @@ class CellGrid:
     #: :func:`sweep_threads` allows: each thread sweeps half the box (measured at 3000 and
     #: 8000 particles, two threads lost to their own overhead; at 2x10^4 they gained).
     THREAD_MIN_N = 10_000
+    #: Below this many particles, the two threads' plan is the sweep order itself, each
+    #: thread taking its half of the box (:func:`_rank_parts`); from it on, a walk through
+    #: space (:func:`_plan_parts`), as in one thread.
+    SWEEP_ORDER_MAX_N = 50_000
     #: The axis the two halves are cut across (None: the box's longest side; at 2x10^4 in a
     #: cube the axis made no measurable difference).
     SPLIT_AXIS = None
@@ -1740,6 +1797,7 @@ class CellGrid:
         self._work = None
         self._own_for = None  # (rebuild, parts) the plans' parts were drawn for
         self._plan_parts = 0  # the parts the plan is made for
+        self._ranked = None  # (sweep order, parts' draw) of a plan in the sweep order
         self._n0 = n  # the particles of its first part
         self._epoch = 0  # planned sweeps run (the marks of the particles done)
         self._executor = None  # the thread of a plan's second part
@@ -1917,10 +1975,15 @@ class CellGrid:
         return min(2, sweep_threads())
 
     def _may_schedule(self, order_ids, order_slots) -> bool:
-        """Whether the next sweep may run in the memory-friendly order of
-        :func:`_sweep_part` (lists in use, every particle listed, the last sweep's moves
-        well inside the budgets), after re-listing the drifted particles and making the plan
-        where it is not made for this sweep order and these lists."""
+        """Whether the next sweep may run in parts (:func:`_sweep_part`: lists in use, every
+        particle listed, the last sweep's moves well inside the budgets), after re-listing
+        the drifted particles and making the plan where it is not made for this sweep order
+        and these lists.
+
+        In two threads below :attr:`SWEEP_ORDER_MAX_N` the plan is the sweep order itself, cut
+        into the two halves of the box (:func:`_rank_parts`): the data are in the caches, so
+        a walk through space gains nothing there, and a re-listing only adds to ``cross``
+        instead of asking for a plan anew."""
         if not (self.schedule and self.lists):
             return False
         n = self.n_particles
@@ -1929,20 +1992,7 @@ class CellGrid:
             return False
         if self.long_moves > 0:
             return False
-        # A new plan re-lists the particles beyond SCHEDULE_PLAN_DRIFT of their budgets; the
-        # sweeps that reuse it only those beyond SCHEDULE_DRIFT (moves below a quarter of the
-        # budget take many sweeps to get there), so that a plan usually lasts its block.
-        drift = self.SCHEDULE_DRIFT if self._plan_for is order_ids else self.SCHEDULE_PLAN_DRIFT
-        relisted = 0
-        if self.marked == 0:
-            relisted = _relist_drifted(self._parts, self._grid, self.box, self.periodic,
-                                       self._bufs, self.half_skin, self._lists,
-                                       self._mark_extra, drift * self.half_skin,
-                                       int(self.LIST_RELIST_FRACTION * n))
-            if relisted:
-                self._plan_for = None
-        if self.marked > 0 or relisted < 0:  # a re-listing did not fit, or too many drifted
-            self._build_lists()
+        ranked = parts == 2 and n < self.SWEEP_ORDER_MAX_N
         if self._work is None:
             # rank, npred, stack, plan, done, summed overlaps by rank, centres before,
             # cross, finished (epoch), abort flag, pending cell moves, part
@@ -1950,8 +2000,26 @@ class CellGrid:
                           np.empty(n, np.int64), np.empty(n, np.int8), np.empty(n),
                           np.empty((n, 3)), np.empty(n, np.int8), np.zeros(n, np.int64),
                           np.zeros(1, np.int64), np.empty(n, np.int64), np.zeros(n, np.int8))
+        w = self._work
+        current = self._plan_for is order_ids and self._plan_parts == parts
+        # A new walk through space re-lists the particles beyond SCHEDULE_PLAN_DRIFT of their
+        # budgets; the sweeps that reuse it only those beyond SCHEDULE_DRIFT (moves below a
+        # quarter of the budget take many sweeps to get there), so that a plan usually lasts
+        # its block.
+        drift = self.SCHEDULE_DRIFT if (ranked or current) else self.SCHEDULE_PLAN_DRIFT
+        relisted = 0
+        if self.marked == 0:
+            keep_cross = ranked and current
+            relisted = _relist_drifted(self._parts, self._grid, self.box, self.periodic,
+                                       self._bufs, self.half_skin, self._lists,
+                                       self._mark_extra, drift * self.half_skin,
+                                       int(self.LIST_RELIST_FRACTION * n), keep_cross, w[11],
+                                       w[7])
+            if relisted and not keep_cross:
+                self._plan_for = None
+        if self.marked > 0 or relisted < 0:  # a re-listing did not fit, or too many drifted
+            self._build_lists()
         if self._plan_for is not order_ids or self._plan_parts != parts:
-            w = self._work
             own = w[11]
             # The parts are drawn once per rebuild (which moves the slots), not per plan: any
             # split gives the same sweep, and the particles move little between rebuilds
@@ -1965,8 +2033,17 @@ class CellGrid:
                 else:
                     own[:] = 0
                 self._own_for = (self.rebuilds, parts)
-            self._n0 = _plan_parts(order_slots, self._lists[0], self._lists[1], self._lists[2],
-                                   own, w[0], w[1], w[4], w[2], w[3], w[7])
+            if ranked:
+                if self._ranked is None or self._ranked[0] is not order_ids \
+                        or self._ranked[1] != self._own_for:
+                    self._n0 = _rank_parts(order_slots, own, w[0], w[3])
+                    self._ranked = (order_ids, self._own_for)
+                # else the same order in the same parts: only the lists changed
+                _cross_parts(self._lists[0], self._lists[1], self._lists[2], own, w[7])
+            else:
+                self._n0 = _plan_parts(order_slots, self._lists[0], self._lists[1],
+                                       self._lists[2], own, w[0], w[1], w[4], w[2], w[3], w[7])
+                self._ranked = None
             self._plan_for = order_ids
             self._plan_parts = parts
             self.plans += 1
