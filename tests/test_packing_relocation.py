@@ -54,18 +54,22 @@ def test_numba_and_plain_readings_give_the_same_packing(boundary, powder):
     assert h_fast.final_mean_overlap == pytest.approx(h_plain.final_mean_overlap, rel=1e-12)
 
 
-@pytest.mark.parametrize("threads, plan", [(1, "walk"), (2, "walk"), (2, "sweep order")])
+@pytest.mark.parametrize("threads, plan", [(1, "walk"), (2, "walk"), (2, "sweep order"),
+                                           (2, "sweep order, asking ahead")])
 @pytest.mark.parametrize("boundary", ["walls", "periodic"])
 def test_the_readings_agree_when_the_sweeps_run_in_the_memory_friendly_order(boundary, threads,
                                                                             plan, monkeypatch):
     # Large packings sweep along a plan, each particle once its earlier neighbours are done
     # (from 50 000 particles a walk through space, in one thread or in two sharing the box);
     # from 10 000 to 50 000 two threads share the box, each half in the sweep order itself;
-    # 'grow' screens the particles first (8000 and up). Forced here at 200, the packing is
-    # the plain reading's, whichever thread ran which particle when.
+    # 'grow' screens the particles first (8000 and up), and from 50 000 on the sweeps in a
+    # random order ask for the data a few places on. Forced here at 200, the packing is the
+    # plain reading's, whichever thread ran which particle when.
     planned = []
     may = CellGrid._may_schedule
-    ranked = plan == "sweep order"
+    ranked = plan.startswith("sweep order")
+    if plan.endswith("asking ahead"):
+        monkeypatch.setattr(CellGrid, "PREFETCH_MIN_N", 0)
 
     def counting(self, *args):
         ok = may(self, *args)

@@ -763,6 +763,30 @@ def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, bo
 
 
 @njit(cache=True, inline="always")
+def _ask_ahead(t, end, seq, pos, lists, a, b, c):
+    """A sweep through the slots ``seq`` in a random order jumps through memory: ask for the
+    data of the particles a few places on from ``t`` (up to ``end``), in three steps (each
+    one's place in the lists and its own rows of ``a``, ``b``, ``c``; the list; the centres
+    it reads), so that they are in the caches when their turn comes."""
+    nbr_start, nbr_len, nbr, x_list = lists[0], lists[1], lists[2], lists[3]
+    if t + PREFETCH_FAR < end:
+        f = seq[t + PREFETCH_FAR]
+        _prefetch(pos, f)
+        _prefetch(nbr_start, f)
+        _prefetch(nbr_len, f)
+        _prefetch(x_list, f)
+        _prefetch(a, f)
+        _prefetch(b, f)
+        _prefetch(c, f)
+    if t + PREFETCH_MID < end:
+        _prefetch(nbr, nbr_start[seq[t + PREFETCH_MID]])
+    if t + PREFETCH_NEAR < end:
+        f = seq[t + PREFETCH_NEAR]
+        for q in range(nbr_start[f], nbr_start[f] + nbr_len[f]):
+            _prefetch(pos, nbr[q])
+
+
+@njit(cache=True, inline="always")
 def _keep(stats, a, b, c, d, e):
     """``stats[0:5] = a, b, c, d, e``: a sweep's counts, kept for the next call."""
     stats[0] = a
@@ -816,24 +840,7 @@ def _sweep_body(start, order_slots, parts, grid, box, periodic, bufs, stats, hal
     ahead = use_lists and ahead
     for t in range(start, n):
         if ahead:
-            # The random order jumps through memory: ask for the data of the particles a few
-            # places on, in three steps (each one's place in the lists, the list, and the
-            # centres it reads), so that they are in the caches when their turn comes.
-            if t + PREFETCH_FAR < n:
-                f = order_slots[t + PREFETCH_FAR]
-                _prefetch(pos, f)
-                _prefetch(nbr_start, f)
-                _prefetch(nbr_len, f)
-                _prefetch(x_list, f)
-                _prefetch(mode, f)
-                _prefetch(cell_of, f)
-                _prefetch(level_of, f)
-            if t + PREFETCH_MID < n:
-                _prefetch(nbr, nbr_start[order_slots[t + PREFETCH_MID]])
-            if t + PREFETCH_NEAR < n:
-                f = order_slots[t + PREFETCH_NEAR]
-                for q in range(nbr_start[f], nbr_start[f] + nbr_len[f]):
-                    _prefetch(pos, nbr[q])
+            _ask_ahead(t, n, order_slots, pos, lists, cell_of, level_of, mode)
         s = order_slots[t]
         x = pos[s, 0]
         y = pos[s, 1]
@@ -1184,18 +1191,18 @@ def _cross_parts(nbr_start, nbr_len, nbr, own, cross):
 
 @sweep_kernel_nogil
 def _sweep_part(base, lo, hi, parts, grid, box, periodic, stats, half_skin, lists, work,
-                epoch, scratch):
+                epoch, scratch, ahead):
     """:func:`_sweep_part_body`, compiled apart for walls and for a periodic box."""
     if periodic:
         return _sweep_part_body(base, lo, hi, parts, grid, box, True, stats, half_skin, lists,
-                                work, epoch, scratch)
+                                work, epoch, scratch, ahead)
     return _sweep_part_body(base, lo, hi, parts, grid, box, False, stats, half_skin, lists,
-                            work, epoch, scratch)
+                            work, epoch, scratch, ahead)
 
 
 @njit(cache=True, inline="always")
 def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin, lists,
-                     work, epoch, scratch):
+                     work, epoch, scratch, ahead):
     """The sweep of :func:`_sweep` (list path) for the particles ``plan[lo:hi]`` of the part
     of the plan that starts at ``base`` (:func:`_plan_parts`), in its order: with the other
     part run at the same time by another thread (or before or after it), the result of the
@@ -1244,6 +1251,8 @@ def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin,
     status = OK
     stop = hi
     for t in range(lo, hi):
+        if ahead:  # each half in the sweep order (_rank_parts)
+            _ask_ahead(t, hi, plan, pos, lists, rank, cross, backup)
         s = plan[t]
         rs = rank[s]
         if cross[s]:
@@ -1747,9 +1756,12 @@ class CellGrid:
     #: 8000 particles, two threads lost to their own overhead; at 2x10^4 they gained).
     THREAD_MIN_N = 10_000
     #: Below this many particles, the two threads' plan is the sweep order itself, each
-    #: thread taking its half of the box (:func:`_rank_parts`); from it on, a walk through
-    #: space (:func:`_plan_parts`), as in one thread.
-    SWEEP_ORDER_MAX_N = 50_000
+    #: thread taking its half of the box (:func:`_rank_parts`; from PREFETCH_MIN_N on asking
+    #: for the data a few places on); from it on, a walk through space (:func:`_plan_parts`),
+    #: as in one thread. Whole runs in the sweep order took 0.84-0.91 of the walk's time at
+    #: 2x10^4, 0.95 at 4x10^4, 0.90 at 10^5 and 1.07 at 3x10^5 (where the data no longer fit
+    #: in the caches, the walk's locality pays for its plans).
+    SWEEP_ORDER_MAX_N = 150_000
     #: The axis the two halves are cut across (None: the box's longest side; at 2x10^4 in a
     #: cube the axis made no measurable difference).
     SPLIT_AXIS = None
@@ -2057,7 +2069,9 @@ class CellGrid:
         while True:
             t, status = _sweep_part(lo, t, hi, self._parts, self._grid, self.box, self.periodic,
                                     stats, self.half_skin, self._lists, self._work,
-                                    self._epoch, self._scratch)
+                                    self._epoch, self._scratch,
+                                    self._ranked is not None
+                                    and self.n_particles >= self.PREFETCH_MIN_N)
             if status != WAITING:
                 stats[5] = t
                 return status
