@@ -55,10 +55,16 @@ the sweep give up, put the centres back and run in the random order.
 
 From :attr:`CellGrid.THREAD_MIN_N` particles on, where two processors are free
 (:func:`sweep_threads`, ``SOLDERPASTE_THREADS``), the plan has two parts, the two halves of
-the box across its longest side, planned side by side, and two threads run them at once. A
-particle with a predecessor in the other half waits until that one is done (a flag per
-particle, written with release and read with acquire ordering); the plan's order of all the
-particles is itself a valid sweep order, so the two never wait for each other at once. The
+the box across its longest side, and two threads run them at once. A particle with a
+predecessor in the other half waits until that one is done (a flag per particle, written with
+release and read with acquire ordering). Up to :attr:`CellGrid.SWEEP_ORDER_MAX_N` particles
+each half runs in the random order itself (:func:`_rank_parts`): no walk to plan, only a mark
+(``cross``) on each particle listed across the seam, which a re-listing keeps up to date
+instead of asking for a plan anew; beyond, where the data no longer fit in the caches, the two
+halves are walks through space planned side by side. The two never wait for each other at
+once: in the random order, each thread waits only for an earlier particle than the one it has
+reached, and the other, which has done all its own earlier ones, waits for none of them; a
+walk's order of all the particles is itself a valid sweep order. The
 centres each particle reads are still exactly those of the random order: the packing does not
 depend on the number of threads, nor on how the threads are scheduled.
 
@@ -1152,14 +1158,15 @@ def _plan_parts(order_slots, nbr_start, nbr_len, nbr, own, rank, npred, done, st
 def _rank_parts(order_slots, own, rank, plan):
     """The plan of :func:`_plan_parts` without its walk through space: each part's particles
     in the sweep order itself (``plan[:n0]`` those of part 0, ``plan[n0:]`` those of part 1),
-    and ``cross[slot]`` whether a particle of the other part is in its list. Returns ``n0``.
+    and ``rank[slot]`` the place of each in the sweep order. Returns ``n0``.
 
     Each part then runs in the sweep order, so it reads its own part's centres as the sweep
-    does; a particle with a neighbour across waits for those of them that come before it,
-    and those that come after it wait for it, so the two parts give the sweep's result. It
-    costs a pass over the order and one over the lists instead of a plan's walk (a plan cost
-    about twice a sweep of two threads at 2x10^4), and it does not depend on the lists: only
-    ``cross`` must be made again when they change."""
+    does; a particle with a neighbour across (``cross``, :func:`_cross_parts`) waits for
+    those of them that come before it, and those that come after it wait for it (the lists
+    are symmetric: planned sweeps run only while every particle is listed), so the two parts
+    give the sweep's result. It costs a pass over the order instead of a plan's walk (a walk
+    cost about twice a sweep of two threads at 2x10^4), and it does not depend on the lists:
+    only ``cross`` must be made again when they change."""
     n = order_slots.shape[0]
     n0 = 0
     for s in range(n):
