@@ -608,42 +608,66 @@ def _remove(j, s, lists):
 
 @kernel
 def _relist(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra):
-    """Make the list of slot ``s`` anew where it is and put it into its neighbours' lists;
-    escape where that does not fit."""
+    """Make the list of slot ``s`` anew where it is and keep its neighbours' lists symmetric
+    with it; escape where that does not fit.
+
+    The old and the new list, both in increasing id, are merged: ``s`` leaves the lists of
+    the neighbours it lost and enters those of the ones it gained, and the many it keeps are
+    left alone (a drifted particle keeps most of its neighbours; taking it out of each list
+    and putting it back cost most of a re-listing)."""
     pos, rad, ids, where = parts
     cand, ov_id, ov_v, order = bufs
     nbr_start, nbr_len, nbr, x_list, mode, marked = lists
     a = nbr_start[s]
-    for q in range(nbr_len[s]):  # the lists stay symmetric: out of the old neighbours' lists
-        _remove(nbr[a + q], s, lists)
-    nbr_len[s] = 0
+    n_old = nbr_len[s]
     r = rad[s]
     r_top = _largest(grid[0])
     # The neighbours keep moving within their own budgets b_j: reach b_s + 2 b_j beyond touch.
     m = _collect(s, pos[s, 0], pos[s, 1], pos[s, 2], r, half_skin * (r + 2.0 * r_top), parts,
                  grid, box, periodic, bufs)
     _sort_by_id(ov_id, m, order)
-    room = nbr_start[s + 1] - a
     kept = 0
-    for q in range(m):
+    for q in range(m):  # the new list, in increasing id, into ov_id (no longer read)
         v = order[q]
         if ov_v[v, 3] < ov_v[v, 4] + half_skin * (r + 2.0 * rad[cand[v]]):
-            if kept >= room:
-                _escape(s, r + mark_extra, parts, grid, periodic, bufs, lists)
-                return
-            nbr[a + kept] = cand[v]
+            ov_id[kept] = cand[v]
             kept += 1
+    if kept > nbr_start[s + 1] - a:
+        for q in range(n_old):  # the lists stay symmetric: out of the old neighbours' lists
+            _remove(nbr[a + q], s, lists)
+        nbr_len[s] = 0
+        _escape(s, r + mark_extra, parts, grid, periodic, bufs, lists)
+        return
+    sid = ids[s]
+    i = 0
+    j = 0
+    while i < n_old or j < kept:
+        if j == kept:
+            _remove(nbr[a + i], s, lists)
+            i += 1
+            continue
+        c = ov_id[j]
+        if i < n_old:
+            old = nbr[a + i]
+            if old == c:
+                i += 1
+                j += 1
+                continue
+            if ids[old] < ids[c]:
+                _remove(old, s, lists)
+                i += 1
+                continue
+        if not _insert(c, s, sid, ids, lists):
+            if mode[c] == LISTED:
+                mode[c] = MARKED
+                marked[0] += 1
+        j += 1
+    for q in range(kept):
+        nbr[a + q] = ov_id[q]
     nbr_len[s] = kept
     x_list[s, 0] = pos[s, 0]
     x_list[s, 1] = pos[s, 1]
     x_list[s, 2] = pos[s, 2]
-    sid = ids[s]
-    for q in range(kept):
-        j = nbr[a + q]
-        if not _insert(j, s, sid, ids, lists):
-            if mode[j] == LISTED:
-                mode[j] = MARKED
-                marked[0] += 1
 
 
 @kernel
