@@ -210,7 +210,7 @@ def test_scheduled_sweeps_equal_the_plain_reading_bit_for_bit(periodic):
 
 
 class _RankedGrid(CellGrid):
-    # Two threads, each half of the box in the sweep order (by default from 10 000 to 50 000).
+    # Two threads, each half of the box in the sweep order (by default from 5000 to 150 000).
     THREAD_MIN_N = 0
     SWEEP_ORDER_MAX_N = 10 ** 9
 

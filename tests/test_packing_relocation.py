@@ -60,8 +60,8 @@ def test_numba_and_plain_readings_give_the_same_packing(boundary, powder):
 def test_the_readings_agree_when_the_sweeps_run_in_the_memory_friendly_order(boundary, threads,
                                                                             plan, monkeypatch):
     # Large packings sweep along a plan, each particle once its earlier neighbours are done
-    # (from 50 000 particles a walk through space, in one thread or in two sharing the box);
-    # from 10 000 to 50 000 two threads share the box, each half in the sweep order itself;
+    # (from 50 000 particles a walk through space in one thread, from 150 000 in two sharing
+    # the box); from 5000 to 150 000 two threads share the box, each half in the sweep order;
     # 'grow' screens the particles first (8000 and up), and from 50 000 on the sweeps in a
     # random order ask for the data a few places on. Forced here at 200, the packing is the
     # plain reading's, whichever thread ran which particle when.

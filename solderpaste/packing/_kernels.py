@@ -1777,15 +1777,16 @@ class CellGrid:
     #: may (see :func:`_sweep_part`) in one thread; below, the data are near enough in the
     #: caches for the plans not to pay...
     SCHEDULE_MIN_N = 50_000
-    #: ... (and from THREAD_MIN_N on in two threads), if no move of the last sweep was longer
+    #: ... (and from THREAD_MIN_N on in two threads, below SWEEP_ORDER_MAX_N in the sweep
+    #: order itself), if no move of the last sweep was longer
     #: than a quarter of the list budget, after re-listing the particles that drifted beyond
     #: this fraction of their budget (beyond the smaller fraction when a new plan is made).
     SCHEDULE_DRIFT = 0.75
     SCHEDULE_PLAN_DRIFT = 0.4
     #: Planned sweeps run in two threads from this many particles on, where
-    #: :func:`sweep_threads` allows: each thread sweeps half the box (measured at 3000 and
-    #: 8000 particles, two threads lost to their own overhead; at 2x10^4 they gained).
-    THREAD_MIN_N = 10_000
+    #: :func:`sweep_threads` allows: each thread sweeps half the box (whole runs in two
+    #: threads took 1.13 of the time of one at 3000 particles, 1.03 at 4000, 0.91 at 6000).
+    THREAD_MIN_N = 5000
     #: Below this many particles, the two threads' plan is the sweep order itself, each
     #: thread taking its half of the box (:func:`_rank_parts`; from PREFETCH_MIN_N on asking
     #: for the data a few places on); from it on, a walk through space (:func:`_plan_parts`),
