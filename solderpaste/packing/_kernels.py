@@ -1239,7 +1239,8 @@ def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin,
     part run at the same time by another thread (or before or after it), the result of the
     sweep, with the data streaming through the caches.
 
-    A particle with a predecessor in the other part (``cross``) first waits for it to be
+    A particle with a predecessor in the other part (``cross``: in a walk, one that has; in
+    the sweep order, one listed across at all) first waits for its predecessors to be
     done (``finished[c] == epoch``, read with acquire ordering; each centre is published
     with a release store). The plan holds while every particle is listed and within its
     list budget: a particle that would leave its budget raises the shared flag, and both
@@ -1780,7 +1781,7 @@ class CellGrid:
     #: ... (and from THREAD_MIN_N on in two threads, below SWEEP_ORDER_MAX_N in the sweep
     #: order itself), if no move of the last sweep was longer
     #: than a quarter of the list budget, after re-listing the particles that drifted beyond
-    #: this fraction of their budget (beyond the smaller fraction when a new plan is made).
+    #: this fraction of their budget (beyond the smaller fraction when a new walk is made).
     SCHEDULE_DRIFT = 0.75
     SCHEDULE_PLAN_DRIFT = 0.4
     #: Planned sweeps run in two threads from this many particles on, where
@@ -1835,7 +1836,7 @@ class CellGrid:
         self.schedule = True  # whether sweeps may run in the memory-friendly order
         self.scheduled = 0  # sweeps run that way
         self.aborted = 0  # sweeps that gave it up (a particle left its budget)
-        self.plans = 0  # plans made for them
+        self.plans = 0  # plans made for them (a new order or walk; not a new 'cross' alone)
         self._plan_for = None  # the sweep order (particle indices) the plan is made for
         self.long_moves = n  # the last sweep's moves beyond a quarter of the list budget
         self._work = None
@@ -2082,15 +2083,16 @@ class CellGrid:
                         or self._ranked[1] != self._own_for:
                     self._n0 = _rank_parts(order_slots, own, w[0], w[3])
                     self._ranked = (order_ids, self._own_for)
+                    self.plans += 1
                 # else the same order in the same parts: only the lists changed
                 _cross_parts(self._lists[0], self._lists[1], self._lists[2], own, w[7])
             else:
                 self._n0 = _plan_parts(order_slots, self._lists[0], self._lists[1],
                                        self._lists[2], own, w[0], w[1], w[4], w[2], w[3], w[7])
                 self._ranked = None
+                self.plans += 1
             self._plan_for = order_ids
             self._plan_parts = parts
-            self.plans += 1
         return True
 
     def _run_part(self, lo: int, hi: int, stats, other=None) -> int:
