@@ -11,7 +11,7 @@ import pytest
 import solderpaste
 from solderpaste.core.errors import ParameterError
 from solderpaste.core.relaxation import PackingState, generate_collective
-from solderpaste.packing._kernels import CellGrid
+from solderpaste.packing._kernels import LISTED, CellGrid
 from solderpaste.packing.reference import _grow, relax_reference
 from solderpaste.packing.relocation import RelocationAlgorithm, expansion_shrink
 
@@ -66,12 +66,24 @@ def test_the_readings_agree_when_the_sweeps_run_in_the_memory_friendly_order(bou
     # random order ask for the data a few places on. Forced here at 200, the packing is the
     # plain reading's, whichever thread ran which particle when.
     planned = []
+    noticed = []
     may = CellGrid._may_schedule
     ranked = plan.startswith("sweep order")
     if plan.endswith("asking ahead"):
         monkeypatch.setattr(CellGrid, "PREFETCH_MIN_N", 0)
 
     def counting(self, *args):
+        if ranked and self.lists and self._noted >= 0:
+            # every particle beyond SCHEDULE_DRIFT of its budget was noted by the last sweep
+            noticed.append(self._noted)
+            g = self.pos[:, :3] - self._lists[3]
+            if self.periodic:
+                g -= self.box * np.round(g / self.box)
+            beyond = (np.sqrt(np.sum(g * g, axis=1))
+                      > self.SCHEDULE_DRIFT * self.half_skin * self.rad) \
+                & (self._lists[4] == LISTED)
+            noted = self._work[12][:self._noted] if self._noted else []
+            assert set(np.flatnonzero(beyond)) <= set(noted)
         ok = may(self, *args)
         planned.append(ok and self._plan_parts == threads and 0 < self._n0 <= 200
                        and (self._ranked is not None) == ranked)
@@ -96,6 +108,7 @@ def test_the_readings_agree_when_the_sweeps_run_in_the_memory_friendly_order(bou
     (fast, h_fast), (plain, h_plain) = both_readings(RelocationAlgorithm(**SHORT), state, 9,
                                                      tolerance=1e-3)
     assert sum(planned) > 20
+    assert not ranked or (len(noticed) > 20 and max(noticed) > 0)
     assert h_fast.counters == h_plain.counters and h_fast.counters["grown"] > 0
     np.testing.assert_allclose(fast.centres, plain.centres, rtol=0, atol=1e-12)
     np.testing.assert_allclose(fast.radii, plain.radii, rtol=1e-14)
@@ -137,6 +150,101 @@ def test_two_threads_give_the_packing_of_one_to_the_bit(plan, monkeypatch):
         assert grid._n0 == (2000 if threads == 1 else 1000)
     assert np.array_equal(results[1][0].centres, results[2][0].centres)
     assert np.array_equal(results[1][1].mean_overlap, results[2][1].mean_overlap)
+
+
+def _planned_grids(monkeypatch, threads, count=2, n=600):
+    """``count`` relaxed packings' grids whose sweeps run planned, in ``threads`` threads
+    (each half in the sweep order)."""
+    monkeypatch.setenv("SOLDERPASTE_THREADS", str(threads))
+    for name, value in (("THREAD_MIN_N", 0), ("SCHEDULE_MIN_N", 0),
+                        ("SWEEP_ORDER_MAX_N", 10 ** 9)):
+        monkeypatch.setattr(CellGrid, name, value)
+    grids = []
+    for seed in range(count):
+        rng = np.random.default_rng(30 + seed)
+        state = generate_collective(np.abs(rng.normal(1.0, 0.1, n)), rng, boundary="periodic")
+        done, _ = RelocationAlgorithm(first_pass_blocks=3, blocks_per_round=3,
+                                      settle_rounds=0).relax(state, rng, tolerance=1e-3)
+        grid = CellGrid(done.centres, done.radii, done.box, periodic=True)
+        grid.calm = True
+        grids.append(grid)
+    return grids
+
+
+def test_grids_taking_turns_with_the_second_thread_each_sweep_as_alone(monkeypatch):
+    # The kept second thread serves one grid's arrays at a time: two grids sweeping in turn
+    # (and one rebuilding its arrays half-way) make it change arrays every sweep, and each
+    # grid's packing is still the one it makes in one thread.
+    results = {}
+    for threads in (1, 2):
+        grids = _planned_grids(monkeypatch, threads)
+        rng = np.random.default_rng(8)
+        for block in range(6):
+            orders = [rng.permutation(g.n_particles) for g in grids]
+            for _ in range(5):
+                for g, order in zip(grids, orders):
+                    g.sweep(order)
+            if block == 2:
+                grids[0].rebuild()
+        assert all(g.scheduled > 20 and g._plan_parts == threads for g in grids)
+        results[threads] = [g.centres() for g in grids]
+    for one, two in zip(results[1], results[2]):
+        assert np.array_equal(one, two)
+
+
+def test_a_stopped_second_thread_is_an_error_not_a_hang(monkeypatch):
+    from solderpaste.packing import _kernels
+
+    class Stopped(_kernels._SweepServer):
+        def _loop(self):  # the thread ends at once, as after a failed compilation
+            self.error = RuntimeError("compilation failed")
+
+    grid, = _planned_grids(monkeypatch, 2, count=1)
+    server = Stopped()
+    server._thread.join()
+    monkeypatch.setattr(_kernels, "_sweep_server", lambda: server)
+    order = np.random.default_rng(1).permutation(grid.n_particles)
+    grid.sweep(order)  # in the sweep order: its moves are not yet known to be short
+    before = grid.centres()
+    with pytest.raises(RuntimeError, match="SOLDERPASTE_THREADS=1"):
+        grid.sweep(order)
+    # the part in the main thread gave up and put its centres back
+    assert grid.scheduled == 0 and np.array_equal(grid.centres(), before)
+
+
+def test_a_forked_child_sweeps_with_a_second_thread_of_its_own(monkeypatch):
+    # The kept thread is not inherited by a fork: the child starts its own and gets the
+    # parent's packing.
+    import multiprocessing
+
+    if "fork" not in multiprocessing.get_all_start_methods():
+        pytest.skip("no fork on this platform")
+    grid, = _planned_grids(monkeypatch, 2, count=1)
+    order = np.random.default_rng(2).permutation(grid.n_particles)
+    centres, box, radii = grid.centres(), grid.box.copy(), grid.radii()
+
+    def sweeps():
+        g = CellGrid(centres, radii, box, periodic=True)
+        g.calm = True
+        for _ in range(20):
+            g.sweep(order)
+        assert g._plan_parts == 2
+        return g.scheduled, g.centres()
+
+    scheduled, here = sweeps()  # the parent's server is started
+    assert scheduled > 10
+    context = multiprocessing.get_context("fork")
+    queue = context.Queue()
+    child = context.Process(target=lambda: queue.put(sweeps()))
+    child.start()
+    try:
+        got = queue.get(timeout=60)
+        child.join(timeout=60)
+    finally:
+        if child.is_alive():
+            child.kill()
+    assert child.exitcode == 0
+    assert got[0] == scheduled and np.array_equal(got[1], here)
 
 
 def test_the_neighbour_lists_stay_symmetric_through_relisting():

@@ -57,7 +57,10 @@ From :attr:`CellGrid.THREAD_MIN_N` particles on, where two processors are free
 (:func:`sweep_threads`, ``SOLDERPASTE_THREADS``), the plan has two parts, the two halves of
 the box across its longest side, and two threads run them at once. A particle with a
 predecessor in the other half waits until that one is done (a flag per particle, written with
-release and read with acquire ordering). Up to :attr:`CellGrid.SWEEP_ORDER_MAX_N` particles
+release and read with acquire ordering). The second thread is kept from sweep to sweep
+(:class:`_SweepServer`): it waits for its next part spinning in a kernel that holds no GIL,
+for half a millisecond, before it sleeps, so that handing it a part costs about a
+microsecond instead of a sleeping thread's wake-up. Up to :attr:`CellGrid.SWEEP_ORDER_MAX_N` particles
 each half runs in the random order itself (:func:`_rank_parts`): no walk to plan, only a mark
 (``cross``) on each particle listed across the seam, which a re-listing keeps up to date
 instead of asking for a plan anew; beyond, where the data no longer fit in the caches, the two
@@ -99,6 +102,7 @@ from __future__ import annotations
 
 import math
 import os
+import platform
 import threading
 import time
 import weakref
@@ -935,11 +939,13 @@ def _drifted(s, pos, rad, x_list, mode, box0, box1, box2, periodic, limit):
 
 @njit(cache=True, inline="always")
 def _relist_drifted_body(parts, grid, box, periodic, bufs, half_skin, lists, mark_extra, limit,
-                         most, keep_cross, own, cross):
-    """Re-list every listed slot farther than ``limit`` radii from its list position (in slot
-    order: only the lists change, not the packing) and return how many; but if there are
+                         most, keep_cross, own, cross, noted, n_noted):
+    """Re-list every listed slot farther than ``limit`` radii from its list position (only the
+    lists change, not the packing, whatever the order) and return how many; but if there are
     more than ``most``, none, and return ``-how many`` (all the lists are cheaper made anew
-    than that many one by one, as after a disturbance). With ``keep_cross``, ``cross``
+    than that many one by one, as after a disturbance). With ``n_noted >= 0`` only the slots
+    ``noted[:n_noted]`` are looked at (the planned sweep notes every particle it takes beyond
+    ``limit``: the others cannot be), else all of them. With ``keep_cross``, ``cross``
     (:func:`_cross_parts`) stays true for the parts ``own``: a pair a re-listing makes across
     them sets it for both (a pair it drops leaves it set, which costs a look, not a
     result)."""
@@ -948,15 +954,19 @@ def _relist_drifted_body(parts, grid, box, periodic, bufs, half_skin, lists, mar
     box0 = box[0]
     box1 = box[1]
     box2 = box[2]
+    every = n_noted < 0
+    looks = pos.shape[0] if every else n_noted
     count = 0
-    for s in range(pos.shape[0]):
+    for q in range(looks):
+        s = q if every else noted[q]
         if _drifted(s, pos, rad, x_list, mode, box0, box1, box2, periodic, limit):
             count += 1
     if count > most:
         return -count
     if count > 0:
         nbr_start, nbr_len, nbr = lists[0], lists[1], lists[2]
-        for s in range(pos.shape[0]):
+        for q in range(looks):
+            s = q if every else noted[q]
             if _drifted(s, pos, rad, x_list, mode, box0, box1, box2, periodic, limit):
                 _relist(s, half_skin, parts, grid, box, periodic, bufs, lists, mark_extra)
                 if keep_cross and mode[s] == LISTED:
@@ -971,13 +981,13 @@ def _relist_drifted_body(parts, grid, box, periodic, bufs, half_skin, lists, mar
 
 @kernel
 def _relist_drifted(parts, grid, box, periodic, bufs, half_skin, lists, mark_extra, limit, most,
-                    keep_cross, own, cross):
+                    keep_cross, own, cross, noted, n_noted):
     # compiled apart for walls and for a periodic box (see _image)
     if periodic:
         return _relist_drifted_body(parts, grid, box, True, bufs, half_skin, lists, mark_extra,
-                                    limit, most, keep_cross, own, cross)
+                                    limit, most, keep_cross, own, cross, noted, n_noted)
     return _relist_drifted_body(parts, grid, box, False, bufs, half_skin, lists, mark_extra, limit,
-                                most, keep_cross, own, cross)
+                                most, keep_cross, own, cross, noted, n_noted)
 
 
 def _item_pointer(context, builder, sig, args):
@@ -1022,6 +1032,55 @@ def _store_release(typingctx, ary, i, value):
         return context.get_dummy_value()
 
     return types.none(ary, i, value), codegen
+
+
+@intrinsic
+def _load_seq(typingctx, ary, i):
+    """``ary[i]`` read in the single total order of every sequentially consistent access:
+    with :func:`_store_seq`, of two threads that each store to one flag and then read the
+    other's, at least one sees the other's store."""
+    if not _integer_item(ary, i):
+        return None
+
+    def codegen(context, builder, sig, args):
+        ptr = _item_pointer(context, builder, sig, args)
+        return builder.load_atomic(ptr, "seq_cst", sig.args[0].dtype.bitwidth // 8)
+
+    return ary.dtype(ary, i), codegen
+
+
+@intrinsic
+def _store_seq(typingctx, ary, i, value):
+    """``ary[i] = value``, sequentially consistent (see :func:`_load_seq`)."""
+    if not (_integer_item(ary, i) and isinstance(value, types.Integer)):
+        return None
+
+    def codegen(context, builder, sig, args):
+        ptr = _item_pointer(context, builder, sig, args)
+        dtype = sig.args[0].dtype
+        val = context.cast(builder, args[2], sig.args[2], dtype)
+        builder.store_atomic(val, ptr, "seq_cst", dtype.bitwidth // 8)
+        return context.get_dummy_value()
+
+    return types.none(ary, i, value), codegen
+
+
+_X86 = platform.machine().lower() in ("x86_64", "amd64", "i386", "i686")
+
+
+@intrinsic
+def _pause(typingctx):
+    """A spin loop's turn: the x86 ``pause`` hint (the processor eases off the loop and leaves
+    its core's resources to the other thread on it), nothing elsewhere."""
+
+    def codegen(context, builder, sig, args):
+        if _X86:
+            fnty = llvm_ir.FunctionType(llvm_ir.VoidType(), [])
+            builder.call(cgutils.get_or_insert_function(builder.module, fnty,
+                                                        "llvm.x86.sse2.pause"), [])
+        return context.get_dummy_value()
+
+    return types.none(), codegen
 
 
 @intrinsic
@@ -1250,7 +1309,10 @@ def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin,
     caller can give the processor away. ``stats[0:4]``: maximum relative overlap, overlaps
     met, moves beyond the budget and beyond a quarter of it, and ``stats[4]`` the pending
     cell moves; the summed overlaps go into ``srel[rank]`` for the caller to add up in the
-    sweep order. Returns ``(next place, status)``.
+    sweep order. A particle it takes farther from its list position than ``sqrt(stats[7])``
+    of its budget is noted (``noted``, in this part's own stretch, ``stats[8]`` of them), so
+    that the re-listing of the drifted before the next sweep need not look at every one.
+    Returns ``(next place, status)``.
     """
     # Every array is taken out of its tuple once, here.
     pos = parts[0]
@@ -1272,6 +1334,7 @@ def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin,
     finished = work[8]
     flag = work[9]
     pending = work[10]
+    noted = work[12]
     box0 = box[0]
     box1 = box[1]
     box2 = box[2]
@@ -1280,6 +1343,8 @@ def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin,
     far = int(stats[2])
     longish = int(stats[3])
     n_pending = int(stats[4])
+    note = stats[7]
+    n_noted = int(stats[8])
     status = OK
     stop = hi
     for t in range(lo, hi):
@@ -1334,11 +1399,15 @@ def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin,
             gy = _image(y - x_list[s, 1], box1, periodic)
             gz = _image(z - x_list[s, 2], box2, periodic)
             b = half_skin * r
-            if gx * gx + gy * gy + gz * gz > b * b:
+            g2 = gx * gx + gy * gy + gz * gz
+            if g2 > b * b:
                 _store_release(flag, 0, 1)  # its list may miss a particle it would overlap
                 status = ABORTED
                 stop = t
                 break
+            if g2 > note * (b * b):
+                noted[base + n_noted] = s
+                n_noted += 1
             pos[s, 0] = x
             pos[s, 1] = y
             pos[s, 2] = z
@@ -1351,6 +1420,7 @@ def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin,
                 n_pending += 1
         _store_release(finished, s, epoch)
     _keep(stats, worst, met, far, longish, n_pending)
+    stats[8] = n_noted
     return stop, status
 
 
@@ -1358,9 +1428,10 @@ def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin,
 def _finish_parts(pos, grid, stats, work, n0, status):
     """After both parts of a planned sweep: make their noted cell moves and add the summed
     overlaps up in the sweep order (OK; OVERFLOW if a cell was full: the caller rebuilds),
-    or put every centre back (ABORTED)."""
+    or put every centre back (ABORTED). The second part's noted particles join the first's
+    (``work[12][:stats[0, 8]]``)."""
     n = pos.shape[0]
-    plan, srel_t, backup, pending = work[3], work[5], work[6], work[10]
+    plan, srel_t, backup, pending, noted = work[3], work[5], work[6], work[10], work[12]
     done_upto = (int(stats[0, 5]), int(stats[1, 5]))
     if status == ABORTED:
         for h in range(2):
@@ -1381,11 +1452,104 @@ def _finish_parts(pos, grid, stats, work, n0, status):
                               lvl_off)
             if not _move_to_cell(s, new, cell_of, members, counts):
                 status = OVERFLOW  # it stays in its old cell until the caller rebuilds
+    k0 = int(stats[0, 8])
+    for q in range(int(stats[1, 8])):  # k0 <= n0: a copy down, in order
+        noted[k0 + q] = noted[n0 + q]
+    stats[0, 8] = k0 + int(stats[1, 8])
     total = 0.0
     for t in range(n):
         total += srel_t[t]
     stats[0, 6] = total
     return status
+
+
+# -- the second thread's server -----------------------------------------------------------------
+#: The words of a server's control array (int64): the last job posted and done, the binding
+#: the last job was posted for, whether a server is serving, the job (lo, hi, epoch, ahead) and
+#: its status.
+POSTED, DONE, JOB_BINDING, SERVING, JOB_LO, JOB_HI, JOB_EPOCH, JOB_AHEAD, JOB_STATUS = range(9)
+#: Results of :func:`_serve`: idle too long; a job for another binding came.
+IDLE, REBIND = 0, 1
+
+
+@sweep_kernel_nogil
+def _serve(ctl, binding, stats, parts, grid, box, periodic, half_skin, lists, work, scratch,
+           idle_turns):
+    """:func:`_serve_body`, compiled apart for walls and for a periodic box."""
+    if periodic:
+        return _serve_body(ctl, binding, stats, parts, grid, box, True, half_skin, lists, work,
+                           scratch, idle_turns)
+    return _serve_body(ctl, binding, stats, parts, grid, box, False, half_skin, lists, work,
+                       scratch, idle_turns)
+
+
+@njit(cache=True, inline="always")
+def _serve_body(ctl, binding, stats, parts, grid, box, periodic, half_skin, lists, work,
+                scratch, idle_turns):
+    """Run the second part of planned sweeps as they are posted (:func:`_post`), spinning
+    between them, without going back to Python: a job is the sweep of ``plan[lo:hi]``
+    (:func:`_sweep_part_body`) on these arrays, its place reached in ``stats[5]``, its status
+    in ``ctl[JOB_STATUS]``, and ``ctl[DONE]`` = its number, stored with release ordering.
+
+    Returns IDLE after ``idle_turns`` turns without a job (having said so in ``ctl[SERVING]``
+    and found none posted since), or REBIND, leaving it undone, at a job posted for another
+    binding than ``binding`` (other arrays: the caller serves it with those)."""
+    done = _load_acquire(ctl, DONE)
+    turns = 0
+    _store_seq(ctl, SERVING, 1)
+    while True:
+        job = _load_seq(ctl, POSTED)
+        if job == done:
+            turns += 1
+            if turns <= idle_turns:
+                _pause()
+                continue
+            _store_seq(ctl, SERVING, 0)
+            if _load_seq(ctl, POSTED) == done:  # none came while it said so: let it go
+                return IDLE
+            _store_seq(ctl, SERVING, 1)
+            continue
+        if ctl[JOB_BINDING] != binding:
+            _store_seq(ctl, SERVING, 0)
+            return REBIND
+        turns = 0
+        lo = ctl[JOB_LO]
+        hi = ctl[JOB_HI]
+        epoch = ctl[JOB_EPOCH]
+        ahead = ctl[JOB_AHEAD] != 0
+        t = lo
+        status = WAITING
+        while status == WAITING:  # the other part stops it if it must (work[9])
+            t, status = _sweep_part_body(lo, t, hi, parts, grid, box, periodic, stats,
+                                         half_skin, lists, work, epoch, scratch, ahead)
+        stats[5] = t
+        ctl[JOB_STATUS] = status
+        _store_release(ctl, DONE, job)
+        done = job
+
+
+@kernel
+def _post(ctl, binding, lo, hi, epoch, ahead):
+    """Post a job for :func:`_serve` and return its number, negative if no server was
+    serving (the caller then wakes one)."""
+    ctl[JOB_BINDING] = binding
+    ctl[JOB_LO] = lo
+    ctl[JOB_HI] = hi
+    ctl[JOB_EPOCH] = epoch
+    ctl[JOB_AHEAD] = 1 if ahead else 0
+    job = ctl[POSTED] + 1
+    _store_seq(ctl, POSTED, job)
+    return job if _load_seq(ctl, SERVING) != 0 else -job
+
+
+@kernel_nogil
+def _await(ctl, job, turns):
+    """Whether job ``job`` is done, spinning up to ``turns`` turns for it."""
+    for _ in range(turns):
+        if _load_acquire(ctl, DONE) == job:
+            return True
+        _pause()
+    return _load_acquire(ctl, DONE) == job
 
 
 @njit(cache=True, inline="always")
@@ -1730,6 +1894,105 @@ def _pair_list(parts, grid, box, periodic, bufs, extra, out_i, out_j, out_gap):
     return _pair_list_body(parts, grid, box, False, bufs, extra, out_i, out_j, out_gap)
 
 
+class _SweepServer:
+    """The second thread of the planned sweeps, kept from one sweep to the next.
+
+    Handing each sweep's second part to a pool thread cost some 60 us a sweep at 2x10^4
+    particles (the sleeping thread's wake-up, then the first part's wait for its
+    particles), a tenth of the sweep. This thread instead waits for the next part in a
+    kernel that spins without the GIL (:func:`_serve`) for :attr:`IDLE_TURNS` turns, and
+    only then sleeps until it is woken. A *binding* is the set of a grid's arrays it serves;
+    a grid that has made new arrays (a rebuild), or another grid, binds anew, and each job
+    names the binding it is for, so that no job runs on arrays it was not posted for. One per
+    process (a forked child makes its own); it holds a grid's arrays only while it serves
+    them."""
+
+    #: Turns (each a ``pause``, some tens of ns) a server spins without a job before it
+    #: sleeps: longer than the main thread's work between two planned sweeps.
+    IDLE_TURNS = 20_000
+    #: Turns the main thread spins for the second part to be done before it looks at the
+    #: thread and gives the processor away.
+    AWAIT_TURNS = 1 << 16
+
+    def __init__(self) -> None:
+        self.ctl = np.zeros(16, np.int64)
+        self.pid = os.getpid()
+        self.error: BaseException | None = None
+        self._lock = threading.Lock()
+        self._wake = threading.Event()
+        self._key: tuple = ()
+        self._binding = 0
+        self._item = None  # (binding, the kernel's arguments) for the thread to serve
+        self._thread = threading.Thread(target=self._loop, name="solderpaste-sweep",
+                                        daemon=True)
+        self._thread.start()
+
+    def _loop(self) -> None:
+        try:
+            while True:
+                self._wake.wait()
+                with self._lock:
+                    self._wake.clear()
+                    item = self._item
+                if item is None:
+                    continue
+                if _serve(self.ctl, item[0], *item[1], self.IDLE_TURNS) == IDLE:
+                    with self._lock:  # let the arrays go, unless it was woken meanwhile
+                        if self._item is item and not self._wake.is_set():
+                            self._item = None
+                del item
+        except BaseException as exc:  # pragma: no cover - a failed compilation, say
+            self.error = exc
+
+    def failed(self) -> bool:
+        """Whether the thread has stopped (its error in :attr:`error`)."""
+        return not self._thread.is_alive()
+
+    def done(self, job: int) -> bool:
+        """Whether job ``job`` is done (a read with acquire ordering)."""
+        return _await(self.ctl, job, 0)
+
+    def start(self, key: tuple, args: tuple, lo: int, hi: int, epoch: int,
+              ahead: bool) -> int:
+        """Start the part ``plan[lo:hi]`` on the arrays ``args`` (the grid's, identified by
+        the objects ``key``); returns the job's number for :meth:`wait`."""
+        if len(key) != len(self._key) or any(a is not b for a, b in zip(key, self._key)):
+            with self._lock:
+                self._binding += 1
+                self._key = key
+                self._item = (self._binding, args)
+                self._wake.set()
+        job = _post(self.ctl, self._binding, lo, hi, epoch, ahead)
+        if job < 0:  # asleep, or going to sleep: wake it with these arrays
+            with self._lock:
+                if self._item is None or self._item[0] != self._binding:
+                    self._item = (self._binding, args)
+                self._wake.set()
+        return abs(job)
+
+    def wait(self, job: int) -> int:
+        """Wait for job ``job``; returns its status."""
+        while not _await(self.ctl, job, self.AWAIT_TURNS):
+            if self.failed():
+                raise RuntimeError("the second sweep thread stopped; set SOLDERPASTE_THREADS=1 "
+                                   "to sweep in one thread") from self.error
+            time.sleep(0)
+        return int(self.ctl[JOB_STATUS])
+
+
+_SERVER: _SweepServer | None = None
+_SERVER_LOCK = threading.Lock()
+
+
+def _sweep_server() -> _SweepServer:
+    """This process's :class:`_SweepServer`, started on first use."""
+    global _SERVER
+    with _SERVER_LOCK:
+        if _SERVER is None or _SERVER.pid != os.getpid() or _SERVER.failed():
+            _SERVER = _SweepServer()
+        return _SERVER
+
+
 class CellGrid:
     """A multi-level cell list over a packing, with the relaxation kernels that use it.
 
@@ -1785,9 +2048,10 @@ class CellGrid:
     SCHEDULE_DRIFT = 0.75
     SCHEDULE_PLAN_DRIFT = 0.4
     #: Planned sweeps run in two threads from this many particles on, where
-    #: :func:`sweep_threads` allows: each thread sweeps half the box (whole runs in two
-    #: threads took 1.13 of the time of one at 3000 particles, 1.03 at 4000, 0.91 at 6000).
-    THREAD_MIN_N = 5000
+    #: :func:`sweep_threads` allows: each thread sweeps half the box, the second one kept
+    #: waiting for its parts (:class:`_SweepServer`). Whole runs in two threads took 1.04 of
+    #: the time of one at 1000 particles, 0.88 at 2000 and 0.84 at 3000.
+    THREAD_MIN_N = 2000
     #: Below this many particles, the two threads' plan is the sweep order itself, each
     #: thread taking its half of the box (:func:`_rank_parts`; from PREFETCH_MIN_N on asking
     #: for the data a few places on); from it on, a walk through space (:func:`_plan_parts`),
@@ -1838,6 +2102,10 @@ class CellGrid:
         self.aborted = 0  # sweeps that gave it up (a particle left its budget)
         self.plans = 0  # plans made for them (a new order or walk; not a new 'cross' alone)
         self._plan_for = None  # the sweep order (particle indices) the plan is made for
+        # k >= 0: every listed particle beyond SCHEDULE_DRIFT of its budget is among
+        # _work[12][:k] (the last planned sweep noted them, nothing else moved since); -1:
+        # unknown, look at every one
+        self._noted = -1
         self.long_moves = n  # the last sweep's moves beyond a quarter of the list budget
         self._work = None
         self._own_for = None  # (rebuild, parts) the plans' parts were drawn for
@@ -1845,7 +2113,8 @@ class CellGrid:
         self._ranked = None  # (sweep order, parts' draw) of a plan in the sweep order
         self._n0 = n  # the particles of its first part
         self._epoch = 0  # planned sweeps run (the marks of the particles done)
-        self._executor = None  # the thread of a plan's second part
+        self._executor = None  # the second thread of a list build
+        self._halves = None  # a planned sweep's counts, per part
         self._bufs2 = None  # that thread's scratch, where it makes lists
         self._part = np.empty(n)  # per particle, by id (measure)
         self._flag = np.empty(n, np.int8)  # per particle, by id (grow)
@@ -1884,6 +2153,7 @@ class CellGrid:
         self.lists = False
         self.rebuilds += 1
         self._plan_for = None
+        self._noted = -1
 
     def _build_lists(self) -> None:
         n = self.n_particles
@@ -1917,6 +2187,7 @@ class CellGrid:
         self.lists = True
         self.list_builds += 1
         self._plan_for = None
+        self._noted = 0  # every particle is at its list position
 
     @property
     def _mark_extra(self) -> float:
@@ -1947,6 +2218,7 @@ class CellGrid:
         small moves (a disturbance) keep the lists."""
         new = np.ascontiguousarray(np.asarray(centres, dtype=np.float64)[self.ids])
         self._plan_for = None  # it may re-list particles
+        self._noted = -1
         if not _displace(new, self._parts, self._grid, self.box, self.periodic, self._bufs,
                          self.half_skin, self.lists, self._lists, self._mark_extra):
             self.pos[:, :3] = new
@@ -1978,6 +2250,7 @@ class CellGrid:
                 return self._finish_sweep(planned)
             self.aborted += 1  # the centres are as they were: sweep in the sweep order
         self._plan_for = None  # the sweep may re-list particles: plan anew
+        self._noted = -1  # and it notes no drifts
         t = 0
         while t < n:
             t, status = _sweep(t, order_slots, self._parts, self._grid, self.box,
@@ -2040,11 +2313,12 @@ class CellGrid:
         ranked = parts == 2 and n < self.SWEEP_ORDER_MAX_N
         if self._work is None:
             # rank, npred, stack, plan, done, summed overlaps by rank, centres before,
-            # cross, finished (epoch), abort flag, pending cell moves, part
+            # cross, finished (epoch), abort flag, pending cell moves, part, noted drifts
             self._work = (np.empty(n, np.int64), np.empty(n, np.int64), np.empty(n, np.int64),
                           np.empty(n, np.int64), np.empty(n, np.int8), np.empty(n),
                           np.empty((n, 3)), np.empty(n, np.int8), np.zeros(n, np.int64),
-                          np.zeros(1, np.int64), np.empty(n, np.int64), np.zeros(n, np.int8))
+                          np.zeros(1, np.int64), np.empty(n, np.int64), np.zeros(n, np.int8),
+                          np.empty(n, np.int64))
         w = self._work
         current = self._plan_for is order_ids and self._plan_parts == parts
         # A new walk through space re-lists the particles beyond SCHEDULE_PLAN_DRIFT of their
@@ -2053,15 +2327,20 @@ class CellGrid:
         # its block.
         drift = self.SCHEDULE_DRIFT if (ranked or current) else self.SCHEDULE_PLAN_DRIFT
         relisted = 0
-        if self.marked == 0:
+        # The sweep-order plan's sweeps note what they take beyond SCHEDULE_DRIFT: where the
+        # last one did (and nothing else moved since), only those are looked at, and where it
+        # noted none (two sweeps in three at 2x10^4), there is nothing to do.
+        noted = self._noted if ranked else -1
+        if self.marked == 0 and noted != 0:
             keep_cross = ranked and current
             relisted = _relist_drifted(self._parts, self._grid, self.box, self.periodic,
                                        self._bufs, self.half_skin, self._lists,
                                        self._mark_extra, drift * self.half_skin,
                                        int(self.LIST_RELIST_FRACTION * n), keep_cross, w[11],
-                                       w[7])
+                                       w[7], w[12], noted)
             if relisted and not keep_cross:
                 self._plan_for = None
+            self._noted = 0 if ranked else -1  # none is beyond the drift now
         if self.marked > 0 or relisted < 0:  # a re-listing did not fit, or too many drifted
             self._build_lists()
         if self._plan_for is not order_ids or self._plan_parts != parts:
@@ -2095,12 +2374,13 @@ class CellGrid:
             self._plan_parts = parts
         return True
 
-    def _run_part(self, lo: int, hi: int, stats, other=None) -> int:
+    def _run_part(self, lo: int, hi: int, stats, server=None, job: int = 0) -> int:
         """Run ``plan[lo:hi]`` (:func:`_sweep_part`), giving the processor away while it
-        waits long for the other part (``other``, its future where it runs in a thread, is
-        told to stop if that thread failed); ``stats[5]`` = where it stopped."""
+        waits long for the other part (job ``job`` of ``server``: if its thread stopped,
+        this part stops too); ``stats[5]`` = where it stopped."""
         t = lo
         while True:
+            other_done = server is not None and server.done(job)
             t, status = _sweep_part(lo, t, hi, self._parts, self._grid, self.box, self.periodic,
                                     stats, self.half_skin, self._lists, self._work,
                                     self._epoch, self._scratch,
@@ -2109,7 +2389,11 @@ class CellGrid:
             if status != WAITING:
                 stats[5] = t
                 return status
-            if other is not None and other.done():
+            if other_done:  # it waited a whole round for a part that was done before it
+                raise RuntimeError("a planned sweep waited for a particle the other part "
+                                   "never did: a bug; set SOLDERPASTE_THREADS=1 to sweep "
+                                   "in one thread")
+            if server is not None and server.failed():
                 self._work[9][0] = 1  # it stopped short: so do we
             time.sleep(0)
 
@@ -2120,16 +2404,34 @@ class CellGrid:
         n0 = self._n0
         self._epoch += 1
         self._work[9][0] = 0
-        part = np.zeros((2, 8))
+        if self._halves is None:
+            self._halves = np.zeros((2, 9))
+        part = self._halves
+        part[:] = 0.0
+        # In the sweep order the particles it takes beyond SCHEDULE_DRIFT are noted (walks
+        # re-list at two drifts, so they look at every particle).
+        noting = self._ranked is not None
+        part[:, 7] = self.SCHEDULE_DRIFT ** 2 if noting else np.inf
         if self._plan_parts == 2 and 0 < n0 < n:
-            future = self._pool().submit(self._run_part, n0, n, part[1])
+            server = _sweep_server()
+            args = (part[1], self._parts, self._grid, self.box, self.periodic, self.half_skin,
+                    self._lists, self._work, self._scratch)
+            key = (part, self.pos, self.rad, self._grid, self.box, self._lists, self._work,
+                   self._scratch, self.periodic, self.half_skin)
+            job = server.start(key, args, n0, n, self._epoch,
+                               self._ranked is not None and n >= self.PREFETCH_MIN_N)
             try:
-                first = self._run_part(0, n0, part[0], future)
+                first = self._run_part(0, n0, part[0], server, job)
             except BaseException:  # interrupted: stop the other thread before going
                 self._work[9][0] = 1
-                future.exception()
+                server.wait(job)
                 raise
-            second = future.result()
+            try:
+                second = server.wait(job)
+            except RuntimeError:  # the thread stopped: put back what the first part moved
+                part[1, 5] = n0
+                _finish_parts(self.pos, self._grid, part, self._work, n0, ABORTED)
+                raise
             status = ABORTED if ABORTED in (first, second) else OK
         else:
             part[1, 5] = n0
@@ -2137,6 +2439,7 @@ class CellGrid:
             if n0 < n:
                 status = max(status, self._run_part(n0, n, part[1]))
         status = _finish_parts(self.pos, self._grid, part, self._work, n0, status)
+        self._noted = int(part[0, 8]) if noting and status != ABORTED else -1
         stats = np.array([part[0, 6], part[:, 0].max(), part[:, 1].sum(), part[:, 2].sum(),
                           part[:, 3].sum()])
         return status, stats
@@ -2165,6 +2468,7 @@ class CellGrid:
         out[2] = -1
         caps = np.ascontiguousarray(caps, dtype=np.float64)
         self._plan_for = None  # it re-lists the particles it grows
+        self._noted = -1
         t = 0
         n = self.n_particles
         if n >= self.GROW_SCREEN_MIN_N:  # below, the data are in the caches anyway
