@@ -2358,13 +2358,19 @@ class CellGrid:
                     own[:] = 0
                 self._own_for = (self.rebuilds, parts)
             if ranked:
+                # 'cross' depends on the lists and the parts, not on the order: a plan for
+                # another order that nothing has made void since (every change of the lists
+                # but a re-listing that keeps 'cross' sets _plan_for to None) leaves it true.
+                cross_holds = self._plan_for is not None and self._ranked is not None \
+                    and self._ranked[1] == self._own_for
                 if self._ranked is None or self._ranked[0] is not order_ids \
                         or self._ranked[1] != self._own_for:
                     self._n0 = _rank_parts(order_slots, own, w[0], w[3])
                     self._ranked = (order_ids, self._own_for)
                     self.plans += 1
                 # else the same order in the same parts: only the lists changed
-                _cross_parts(self._lists[0], self._lists[1], self._lists[2], own, w[7])
+                if not cross_holds:
+                    _cross_parts(self._lists[0], self._lists[1], self._lists[2], own, w[7])
             else:
                 self._n0 = _plan_parts(order_slots, self._lists[0], self._lists[1],
                                        self._lists[2], own, w[0], w[1], w[4], w[2], w[3], w[7])
