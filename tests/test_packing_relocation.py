@@ -192,6 +192,26 @@ def test_grids_taking_turns_with_the_second_thread_each_sweep_as_alone(monkeypat
         assert np.array_equal(one, two)
 
 
+def test_the_second_thread_lets_a_grids_arrays_go_once_idle(monkeypatch):
+    import gc
+    import time
+    import weakref
+
+    grid, = _planned_grids(monkeypatch, 2, count=1)
+    order = np.random.default_rng(3).permutation(grid.n_particles)
+    for _ in range(5):
+        grid.sweep(order)
+    assert grid.scheduled > 0
+    held = weakref.ref(grid.pos)
+    del grid
+    for _ in range(200):  # it idles out within a millisecond or so
+        gc.collect()
+        if held() is None:
+            break
+        time.sleep(0.01)
+    assert held() is None
+
+
 def test_a_stopped_second_thread_is_an_error_not_a_hang(monkeypatch):
     from solderpaste.packing import _kernels
 

@@ -1940,6 +1940,7 @@ class _SweepServer:
                     with self._lock:  # let the arrays go, unless it was woken meanwhile
                         if self._item is item and not self._wake.is_set():
                             self._item = None
+                            self._key = ()  # (the next part binds anew)
                 del item
         except BaseException as exc:  # pragma: no cover - a failed compilation, say
             self.error = exc
