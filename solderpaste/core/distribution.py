@@ -170,7 +170,7 @@ class SizeDistribution(Model):
         # ∫_0^r s^k ds diverges for k <= -1: where the density is positive at r = 0, so does
         # the moment, for every r > 0 (quadrature would return a finite, or negative, number).
         diverges = k <= -1.0 and low == 0.0 and self._has_density() \
-            and float(self._pdf(np.asarray([0.0]))[0]) > 0.0
+            and self._positive_at_zero()
         for i, x in enumerate(flat):
             with np.errstate(over="ignore", divide="ignore"):
                 total = float(np.sum(probs[radii <= x] * radii[radii <= x] ** k)) \
@@ -193,6 +193,14 @@ class SizeDistribution(Model):
                                             epsrel=1e-12)[0]
             res[i] = total
         return out
+
+    def _positive_at_zero(self) -> bool:
+        """Whether the density is positive at r = 0 (where negative moments of order <= -1
+        diverge); by default as computed, which a distribution whose density there is
+        positive but underflows overrides."""
+        import numpy as np
+
+        return float(self._pdf(np.asarray([0.0]))[0]) > 0.0
 
     def _quadrature_edges(self) -> list[float]:
         cache = self._moment_cache()
@@ -441,6 +449,20 @@ class SizeDistribution(Model):
             cache["volume_weighted"] = self._volume_weighted()
         return cache["volume_weighted"]
 
+    def weighted(self, weighting: str, owner: str | None = None) -> "SizeDistribution":
+        """The number- or volume-weighted view (``weighting``: "number" or "volume"); where
+        the volume-weighted view does not exist (E[R^3] under- or overflows at extreme radii),
+        the error names ``weighting`` (as a parameter of ``owner``)."""
+        owner = owner or self._owner()
+        _choice(weighting, WEIGHTINGS, "weighting", owner)
+        if weighting == "number":
+            return self.number_weighted()
+        try:
+            return self.volume_weighted()
+        except ParameterError as exc:
+            raise ParameterError(f"{owner}: weighting = 'volume' is not possible here: {exc} "
+                                 "Use weighting = 'number'.") from exc
+
     # -- public API: powder practice ---------------------------------------------------------
     def fraction_within(self, low, high, *, size: str = "radius",
                         weighting: str = "number"):
@@ -467,7 +489,7 @@ class SizeDistribution(Model):
             raise ParameterError(f"{owner}: the window [low, high] = [{low!r}, {high!r}] is not "
                                  "allowed; it needs 0 <= low <= high.")
         factor = 0.5 if size == "diameter" else 1.0
-        dist = self.volume_weighted() if weighting == "volume" else self.number_weighted()
+        dist = self.weighted(weighting, owner)
         # P(lo <= R <= hi) = F(hi) - F(lo^-): the atom at lo counts.
         below = dist.cdf(np.nextafter(lo * factor, -np.inf).clip(0.0)) if dist.atoms()[0].size \
             else dist.cdf(lo * factor)
@@ -755,10 +777,15 @@ class WeightedView(SizeDistribution):
         return super()._sample(n, rng)
 
     def _atoms(self):
+        import numpy as np
+
         radii, probs = self.base.atoms()
         if not radii.size:
             return radii, probs
-        return radii, probs * radii ** self.power / self._norm
+        # (at most 1: a lone atom's r^k over the norm's own r^k may round above it)
+        weighted = np.minimum(probs * radii ** self.power / self._norm, 1.0)
+        keep = weighted > 0.0  # an atom whose weight underflows holds none of the view
+        return radii[keep], weighted[keep]
 
     def _has_density(self) -> bool:
         return self.base._has_density()

@@ -207,7 +207,8 @@ def morris_rule(distribution: SizeDistribution, stencil_thickness: float, *,
     limit = largest_allowed_diameter(stencil_thickness)
     quantile = _check_fraction(quantile, "quantile", "morris_rule")
     _choice(weighting, WEIGHTINGS, "weighting", "morris_rule")
-    dist = distribution.volume_weighted() if weighting == "volume" else distribution
+    dist = distribution.weighted("volume", "morris_rule") if weighting == "volume" \
+        else distribution
     largest = 2.0 * float(dist.ppf(quantile))
     return MorrisRule(holds=largest <= limit * (1.0 + _ROUNDING), largest_diameter=largest,
                       limit=limit,

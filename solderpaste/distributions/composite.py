@@ -80,11 +80,19 @@ class BimodalDistribution(SizeDistribution):
     def _check_parameters(self) -> None:
         f, rho = self.number_fraction, self.size_ratio
         if self.radius_of == "mean":
-            large = self.radius / (f * rho + 1.0 - f)
+            # (1 - f) apart: f rho + 1 - f would lose a small f rho to rounding, down to 0
+            large = self.radius / (f * rho + (1.0 - f))
         else:
             large = self.radius
+        small = rho * large
+        if not (math.isfinite(large) and small > 0.0):
+            raise ParameterError(
+                f"{self._owner()}: parameters radius = {self.radius!r}, size_ratio = {rho!r} "
+                f"and number_fraction = {f!r} give a large radius of {large!r} m and a small "
+                f"one of {small!r} m; both must be finite and positive: give a size_ratio "
+                "nearer 1, or a radius nearer the particles' sizes.")
         object.__setattr__(self, "_large", large)
-        object.__setattr__(self, "_small", rho * large)
+        object.__setattr__(self, "_small", small)
 
     @property
     def small_radius(self) -> float:
@@ -170,8 +178,11 @@ class BimodalDistribution(SizeDistribution):
 
     def _volume_weighted(self):
         f, rho = self.number_fraction, self.size_ratio
-        small_volume = f * rho ** 3
-        f_v = small_volume / (small_volume + 1.0 - f)
+        small_volume = f * rho ** 3  # per particle, in units of a large one's
+        large_volume = 1.0 - f
+        # All small (f = 1) even where rho^3 underflows; rounded into [0, 1].
+        f_v = 1.0 if large_volume == 0.0 else \
+            min(1.0, small_volume / (small_volume + large_volume))
         equivalent = BimodalDistribution(radius=self._large, size_ratio=rho,
                                          number_fraction=f_v, radius_of="large")
         return WeightedView(self, 3.0, equivalent=equivalent)

@@ -284,6 +284,11 @@ class NormalDistribution(SizeDistribution):
             prev, cur = cur, nxt
         return cur
 
+    def _positive_at_zero(self) -> bool:
+        # The truncated normal's density at 0 is positive, however far below it lies (it
+        # underflows beyond mean/std ~ 38).
+        return not self._degenerate
+
     def _moment(self, k: float) -> float:
         if self._degenerate:
             return radius_power(self._mu, k)
@@ -306,6 +311,8 @@ class NormalDistribution(SizeDistribution):
         if self._degenerate:
             return 0.0
         a = self._a
+        if a < -38.0:  # phi(a) < 1e-313: the truncation changes no digit (and a may be -inf)
+            return self._sigma ** 2
         lam = math.exp(-0.5 * a * a - self._log_mass) / _SQRT_2PI
         return self._sigma ** 2 * max(1.0 + a * lam - lam * lam, 0.0)
 
@@ -375,8 +382,14 @@ class LognormalDistribution(SizeDistribution):
         linear = (self._params["mean"] is not None, self._params["std"] is not None)
         log = (self._params["log_mean"] is not None, self._params["log_std"] is not None)
         if all(linear) and not any(log):
-            sigma2 = math.log1p((self._params["std"] / self._params["mean"]) ** 2)
-            mu = math.log(self._params["mean"]) - 0.5 * sigma2
+            mean, std = self._params["mean"], self._params["std"]
+            ratio = std / mean
+            if ratio < 1e150:
+                sigma2 = math.log1p(ratio * ratio)
+            else:  # (std/mean)^2 would overflow: ln(1 + x^2) = 2 ln x + ln(1 + 1/x^2)
+                log_ratio = math.log(std) - math.log(mean)
+                sigma2 = 2.0 * log_ratio + math.log1p(math.exp(-2.0 * log_ratio))
+            mu = math.log(mean) - 0.5 * sigma2
         elif all(log) and not any(linear):
             sigma2 = self._params["log_std"] ** 2
             mu = self._params["log_mean"]
@@ -423,8 +436,10 @@ class LognormalDistribution(SizeDistribution):
             return np.where(r == math.exp(self._mu), np.inf, 0.0)
         t = self._t(r)
         with np.errstate(divide="ignore", invalid="ignore"):
-            out = np.exp(-0.5 * t * t) / (_SQRT_2PI * self._sigma * r)
-        return np.where(r > 0.0, out, 0.0)
+            top = np.exp(-0.5 * t * t)
+            out = top / (_SQRT_2PI * self._sigma * r)
+        # far in the tails both may underflow: the density is 0 there, not 0/0
+        return np.where((r > 0.0) & (top > 0.0), out, 0.0)
 
     def _cdf(self, r):
         import numpy as np

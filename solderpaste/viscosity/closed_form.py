@@ -582,7 +582,9 @@ class SengunProbsteinModel(ViscosityModel):
     fluidity_ratio : float [1], default 1.145
         Ratio of the random loose packing density to the fluidity limit,
         :math:`\rho/\phi_m` (0.6/0.524, Shapiro's convention; thesis section 6.1.3); used
-        only by :meth:`max_packing_from_density`; in (0, inf).
+        only by :meth:`max_packing_from_density`; in [1, inf): the fluidity limit lies at or
+        below the random loose packing (a ratio below 1 would put it above, and above 1 for
+        a loose packing past 0.5).
 
     References
     ----------
@@ -623,7 +625,7 @@ class SengunProbsteinModel(ViscosityModel):
                   low=0.0, low_inclusive=False),
         Parameter("fluidity_ratio", 1.145, "1",
                   "random loose packing density over the fluidity limit phi_m (0.6/0.524)",
-                  low=0.0, low_inclusive=False),
+                  low=1.0),
     )
 
     def max_packing_from_density(self, packing_density):
