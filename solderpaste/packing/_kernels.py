@@ -1003,66 +1003,61 @@ def _integer_item(ary, i) -> bool:
             and isinstance(ary.dtype, types.Integer) and isinstance(i, types.Integer))
 
 
-@intrinsic
-def _load_acquire(typingctx, ary, i):
+def _atomic_load(name: str, ordering: str, doc: str):
+    """An intrinsic ``name(ary, i)``: ``ary[i]`` of a 1-D integer array, read atomically
+    with the LLVM ``ordering``."""
+    def load(typingctx, ary, i):
+        if not _integer_item(ary, i):
+            return None
+
+        def codegen(context, builder, sig, args):
+            ptr = _item_pointer(context, builder, sig, args)
+            return builder.load_atomic(ptr, ordering, sig.args[0].dtype.bitwidth // 8)
+
+        return ary.dtype(ary, i), codegen
+
+    load.__name__ = load.__qualname__ = name
+    load.__doc__ = doc
+    return intrinsic(load)
+
+
+def _atomic_store(name: str, ordering: str, doc: str):
+    """An intrinsic ``name(ary, i, value)``: ``ary[i] = value`` for a 1-D integer array,
+    written atomically with the LLVM ``ordering``."""
+    def store(typingctx, ary, i, value):
+        if not (_integer_item(ary, i) and isinstance(value, types.Integer)):
+            return None
+
+        def codegen(context, builder, sig, args):
+            ptr = _item_pointer(context, builder, sig, args)
+            dtype = sig.args[0].dtype
+            val = context.cast(builder, args[2], sig.args[2], dtype)
+            builder.store_atomic(val, ptr, ordering, dtype.bitwidth // 8)
+            return context.get_dummy_value()
+
+        return types.none(ary, i, value), codegen
+
+    store.__name__ = store.__qualname__ = name
+    store.__doc__ = doc
+    return intrinsic(store)
+
+
+_load_acquire = _atomic_load(
+    "_load_acquire", "acquire",
     """``ary[i]`` read with acquire ordering: what the writer stored before its release
-    store is seen after it (a flag another thread sets)."""
-    if not _integer_item(ary, i):
-        return None
-
-    def codegen(context, builder, sig, args):
-        ptr = _item_pointer(context, builder, sig, args)
-        return builder.load_atomic(ptr, "acquire", sig.args[0].dtype.bitwidth // 8)
-
-    return ary.dtype(ary, i), codegen
-
-
-@intrinsic
-def _store_release(typingctx, ary, i, value):
+    store is seen after it (a flag another thread sets).""")
+_store_release = _atomic_store(
+    "_store_release", "release",
     """``ary[i] = value`` with release ordering: every store before it is seen by a thread
-    that reads ``value`` with :func:`_load_acquire`."""
-    if not (_integer_item(ary, i) and isinstance(value, types.Integer)):
-        return None
-
-    def codegen(context, builder, sig, args):
-        ptr = _item_pointer(context, builder, sig, args)
-        dtype = sig.args[0].dtype
-        val = context.cast(builder, args[2], sig.args[2], dtype)
-        builder.store_atomic(val, ptr, "release", dtype.bitwidth // 8)
-        return context.get_dummy_value()
-
-    return types.none(ary, i, value), codegen
-
-
-@intrinsic
-def _load_seq(typingctx, ary, i):
+    that reads ``value`` with :func:`_load_acquire`.""")
+_load_seq = _atomic_load(
+    "_load_seq", "seq_cst",
     """``ary[i]`` read in the single total order of every sequentially consistent access:
     with :func:`_store_seq`, of two threads that each store to one flag and then read the
-    other's, at least one sees the other's store."""
-    if not _integer_item(ary, i):
-        return None
-
-    def codegen(context, builder, sig, args):
-        ptr = _item_pointer(context, builder, sig, args)
-        return builder.load_atomic(ptr, "seq_cst", sig.args[0].dtype.bitwidth // 8)
-
-    return ary.dtype(ary, i), codegen
-
-
-@intrinsic
-def _store_seq(typingctx, ary, i, value):
-    """``ary[i] = value``, sequentially consistent (see :func:`_load_seq`)."""
-    if not (_integer_item(ary, i) and isinstance(value, types.Integer)):
-        return None
-
-    def codegen(context, builder, sig, args):
-        ptr = _item_pointer(context, builder, sig, args)
-        dtype = sig.args[0].dtype
-        val = context.cast(builder, args[2], sig.args[2], dtype)
-        builder.store_atomic(val, ptr, "seq_cst", dtype.bitwidth // 8)
-        return context.get_dummy_value()
-
-    return types.none(ary, i, value), codegen
+    other's, at least one sees the other's store.""")
+_store_seq = _atomic_store(
+    "_store_seq", "seq_cst", """``ary[i] = value``, sequentially consistent (see
+    :func:`_load_seq`).""")
 
 
 _X86 = platform.machine().lower() in ("x86_64", "amd64", "i386", "i686")
