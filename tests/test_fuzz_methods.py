@@ -1127,6 +1127,25 @@ def test_regression_sengun_fluidity_ratio_below_one_is_refused():
     assert model.max_packing_from_density(0.6) == 0.6
 
 
+def test_regression_thomas_beyond_the_floats_is_not_nan_and_its_log_is_finite():
+    import mpmath
+
+    silent = solderpaste.load("viscosity", "thomas", a2=0.0, b=0.0, c=710.0)
+    assert silent.relative_viscosity(1.0) == 3.5  # 0 * exp(710) was NaN
+    steep = solderpaste.load("viscosity", "thomas", a2=3.0, b=1e-10, c=720.0)
+    for phi in (0.5, 1.0):  # b exp(c phi) finite though exp(c phi) overflows; its log finite
+        exact = mpmath.log(1 + 2.5 * phi + 3.0 * phi ** 2 + 1e-10 * mpmath.e ** (720.0 * phi))
+        assert steep.log_relative_viscosity(phi) == pytest.approx(float(exact), rel=1e-14)
+    assert steep.relative_viscosity(1.0) == pytest.approx(
+        float(mpmath.mpf(1e-10) * mpmath.e ** 720 + 6.5), rel=1e-12)
+
+
+def test_regression_a_degenerate_lognormal_quantile_is_its_atom():
+    d = solderpaste.load("distribution", "lognormal", mean=0.31622776601683794, std=0.0)
+    atom = d.support[0]
+    assert d.ppf(0.5) == atom and d.isf(0.3) == atom and d.median == atom
+
+
 def test_regression_partial_moment_near_zero_is_not_negative():
     # Was -2.38e-42: the recurrence's rounding near r = 0 (an integral of s^k f(s) >= 0).
     out = _mixture_volume().partial_moment(0, [1.380649e-23])

@@ -461,12 +461,16 @@ class LognormalDistribution(SizeDistribution):
         import numpy as np
         from scipy import special
 
+        if self._degenerate:  # the atom itself (numpy's exp of mu may differ by an ulp)
+            return np.full(np.shape(q), math.exp(self._mu))
         return np.exp(self._mu + self._sigma * special.ndtri(q))
 
     def _isf(self, p):
         import numpy as np
         from scipy import special
 
+        if self._degenerate:
+            return np.full(np.shape(p), math.exp(self._mu))
         return np.exp(self._mu - self._sigma * special.ndtri(p))
 
     def _atoms(self):

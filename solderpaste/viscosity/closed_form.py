@@ -935,17 +935,30 @@ class ThomasModel(ViscosityModel):
 
     def _increment(self, phi):
         p = self._params
+        if p["b"] == 0.0:  # no exponential term (0 * exp(c phi) would be NaN where it is inf)
+            return phi * (2.5 + p["a2"] * phi)
         out = p["c"] * phi
         with np.errstate(over="ignore"):  # inf where eta_r is beyond the floats
             np.exp(out, out=out)
         out *= p["b"]
+        over = np.isinf(out)
+        if over.any():  # exp(c phi) overflowed: b exp(c phi) = exp(c phi + ln b) may not
+            with np.errstate(over="ignore"):
+                out[over] = np.exp(p["c"] * phi[over] + math.log(p["b"]))
         out += phi * (2.5 + p["a2"] * phi)
         return out
 
     @_kernel
     def _log_relative_viscosity(self, phi, phi_m):
         out = self._increment(phi)
-        return np.log1p(out, out=out)
+        over = np.isinf(out)
+        out = np.log1p(out, out=out)
+        if over.any():  # beyond the floats: ln(b) + c phi + ln(1 + (1 + 2.5 phi + a2 phi^2)
+            p = self._params  # / (b exp(c phi))), finite
+            x = p["c"] * phi[over] + math.log(p["b"])
+            rest = 1.0 + phi[over] * (2.5 + p["a2"] * phi[over])
+            out[over] = x + np.log1p(rest * np.exp(-x))
+        return out
 
     @_kernel
     def _relative_viscosity(self, phi, phi_m):
