@@ -1892,9 +1892,10 @@ def _pair_list(parts, grid, box, periodic, bufs, extra, out_i, out_j, out_gap):
 class _SweepServer:
     """The second thread of the planned sweeps, kept from one sweep to the next.
 
-    Handing each sweep's second part to a pool thread cost some 60 us a sweep at 2x10^4
-    particles (the sleeping thread's wake-up, then the first part's wait for its
-    particles), a tenth of the sweep. This thread instead waits for the next part in a
+    Handing each sweep's second part to a pool thread cost 51 us of a 748 us sweep at 2x10^4
+    particles and 194 us of a 380 us one at 6000 (the sleeping thread's wake-up, and the
+    first part's wait for its particles meanwhile; steady sweeps of a relaxed packing, one
+    run). This thread instead waits for the next part in a
     kernel that spins without the GIL (:func:`_serve`) for :attr:`IDLE_TURNS` turns, and
     only then sleeps until it is woken. A *binding* is the set of a grid's arrays it serves;
     a grid that has made new arrays (a rebuild), or another grid, binds anew, and each job
