@@ -482,14 +482,13 @@ class SizeDistribution(Model):
 
         owner = f"fraction_within of {self._owner()}"
         _choice(size, SIZE_MEASURES, "size", owner)
-        _choice(weighting, WEIGHTINGS, "weighting", owner)
+        dist = self.weighted(weighting, owner)  # (checks weighting)
         lo, hi = broadcast_together({"low": real_array(low, "low", owner, "m"),
                                      "high": real_array(high, "high", owner, "m")}, owner)
         if np.any(~(lo <= hi)) or np.any(lo < 0):
             raise ParameterError(f"{owner}: the window [low, high] = [{low!r}, {high!r}] is not "
                                  "allowed; it needs 0 <= low <= high.")
         factor = 0.5 if size == "diameter" else 1.0
-        dist = self.weighted(weighting, owner)
         # P(lo <= R <= hi) = F(hi) - F(lo^-): the atom at lo counts.
         below = dist.cdf(np.nextafter(lo * factor, -np.inf).clip(0.0)) if dist.atoms()[0].size \
             else dist.cdf(lo * factor)

@@ -2451,7 +2451,7 @@ class CellGrid:
         if self._executor is None:
             from concurrent.futures import ThreadPoolExecutor
 
-            self._executor = ThreadPoolExecutor(1, thread_name_prefix="solderpaste-sweep")
+            self._executor = ThreadPoolExecutor(1, thread_name_prefix="solderpaste-lists")
             weakref.finalize(self, self._executor.shutdown, wait=False)
         return self._executor
 
