@@ -80,9 +80,10 @@ UNDRAWN_KINDS = {"relaxation", "flow-curve", "motion", "resistance"}
 SPAN = 1e6
 #: Distributions take their sizes within this factor of the default (radii of 5e-324 m, say,
 #: whose cube underflows, are outside what they are written for: see the note of issue 3),
-#: and the log-normal these values of ln r.
+#: the log-normal these values of ln r, and a bimodal a size ratio within the same factor.
 SIZE_SPAN = 1e3
-LOG_SIZES = {"log_mean": st.floats(-30.0, 30.0), "log_std": st.floats(0.0, 2.0)}
+LOG_SIZES = {"log_mean": st.floats(-30.0, 30.0), "log_std": st.floats(0.0, 2.0),
+             "size_ratio": st.floats(1e-3, 1.0)}
 
 
 def parameter_values(spec, kind: str = ""):
@@ -1073,6 +1074,16 @@ def test_regression_bimodal_volume_view_has_a_fraction_in_the_unit_interval(f, r
     assert 0.0 <= view.equivalent.number_fraction <= 1.0
     if f == 1.0:
         assert view.equivalent.number_fraction == 1.0
+
+
+def test_regression_bimodal_of_one_size_and_a_huge_ratio_has_no_spread():
+    # all small, the large radius 4.5e307 m: (large - small) ** 2 raised OverflowError
+    d = solderpaste.load("distribution", "bimodal", radius=1.0,
+                         size_ratio=2.2250738585072014e-308, number_fraction=1.0)
+    assert d.variance == 0.0 and d.std == 0.0 and d.mean == pytest.approx(1.0)
+    both = solderpaste.load("distribution", "bimodal", radius=1e200, size_ratio=1e-10,
+                            number_fraction=0.5, radius_of="large")
+    assert both.variance == math.inf  # 0.25 (1e200)^2, beyond the floats: inf, not an error
 
 
 def test_regression_lognormal_of_a_huge_relative_spread_is_built():

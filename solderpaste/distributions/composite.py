@@ -164,8 +164,11 @@ class BimodalDistribution(SizeDistribution):
 
     @property
     def variance(self) -> float:
-        f = self.number_fraction
-        return f * (1.0 - f) * (self._large - self._small) ** 2
+        w = self.number_fraction * (1.0 - self.number_fraction)
+        if w == 0.0:  # one size only (a float ** would raise OverflowError for a huge gap)
+            return 0.0
+        s = math.sqrt(w) * (self._large - self._small)
+        return s * s  # inf, not an error, beyond the floats
 
     def _sample(self, n, rng):
         import numpy as np
