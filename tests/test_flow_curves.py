@@ -12,6 +12,7 @@ import xarray as xr
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import flow_reference
 import solderpaste
 from solderpaste.core.errors import ParameterError
 from solderpaste.core.flow_curve import FlowCurve
@@ -225,3 +226,104 @@ def test_scalars_stay_scalars_and_arrays_keep_their_shape():
     curve = CarreauCurve()
     assert isinstance(curve.shear_stress(2.0), float)
     assert curve.viscosity(np.ones((2, 3))).shape == (2, 3)
+
+
+# -- at parameters drawn from the whole of their domains ------------------------------------------
+def _parameter(spec):
+    """Values of one float parameter: its lower bound, and from 1e-6 to 1e6 times its default."""
+    low = spec.low if spec.low_inclusive else math.nextafter(spec.low, math.inf)
+    scaled = st.floats(-6.0, 6.0).map(lambda e: max(spec.default * 10.0 ** e, low))
+    return st.one_of(st.just(low), scaled, st.floats(low, spec.default * 1e6))
+
+
+_RATES = st.one_of(st.floats(-323.0, 308.0).map(lambda e: 10.0 ** e),
+                   st.sampled_from([5e-324, 2.2250738585072014e-308, 1.0, 1.7976931348623157e308]))
+
+
+@settings(max_examples=1500, deadline=None)
+@given(st.sampled_from(NAMES), st.data(), _RATES, st.booleans())
+def test_every_curve_against_mpmath_at_parameters_across_its_domain(name, data, rate, stress):
+    # The exact stress or viscosity to 1e-12 wherever it is a normal float, inf beyond the
+    # floats and 0 below them: no 0 * inf, no overflow of an intermediate (lambda rate,
+    # x^m, eta before its rate) where the result is representable, and no cancellation
+    # between plateaus (a shear-thickening Cross or Carreau curve, eta_0 < eta_inf).
+    spec = solderpaste.load("flow-curve", name).parameters
+    params = data.draw(st.fixed_dictionaries({p.name: _parameter(p) for p in spec}))
+    try:
+        curve = solderpaste.load("flow-curve", name, **params)
+    except ParameterError as exc:  # Carreau's eta_0 < eta_inf with n > 1 only
+        assert name == "carreau" and "power_law_index" in str(exc)
+        return
+    got = (curve.shear_stress if stress else curve.viscosity)(rate)
+    want = flow_reference.exact(curve, rate, stress)
+    assert flow_reference.agrees(got, want), (got, float(want))
+
+
+def test_regression_a_zero_consistency_is_zero_however_large_rate_to_the_n():
+    # 0 * inf was NaN: rate^n overflows for n = 4e5 at a rate of 3.5/s.
+    assert PowerLawCurve(consistency=0.0, power_law_index=4e5).shear_stress(3.5) == 0.0
+    curve = HerschelBulkleyCurve(yield_stress=7e4, consistency=0.0, power_law_index=6e4)
+    assert curve.shear_stress(2.1) == 7e4 and curve.viscosity(2.1) == 7e4 / 2.1
+
+
+def test_regression_a_small_consistency_times_an_overflowing_power_is_finite():
+    # rate^n = 1e310 overflows; K rate^n = 1e304 does not.
+    tau = PowerLawCurve(consistency=1e-6, power_law_index=310.0).shear_stress(10.0)
+    assert _rel(tau, mp.mpf(10) ** 304) < 1e-13
+    # ... and a subnormal stress keeps its digits (rate^n alone underflows).
+    tiny = PowerLawCurve(consistency=1e10, power_law_index=2.0).shear_stress(1e-165)
+    assert abs(tiny - 1e-320) <= 2 * 5e-324
+
+
+def test_regression_carreau_that_would_turn_negative_is_refused():
+    with pytest.raises(ParameterError, match="power_law_index = 1.5 > 1") as info:
+        CarreauCurve(zero_shear_viscosity=1.0, infinite_shear_viscosity=10.0,
+                     power_law_index=1.5)
+    assert "zero_shear_viscosity = 1.0" in str(info.value)
+    # Shear thickening with n <= 1 stays allowed: eta rises from eta_0 to eta_inf.
+    curve = CarreauCurve(zero_shear_viscosity=1.0, infinite_shear_viscosity=10.0,
+                         time_constant=1.0, power_law_index=0.5)
+    eta = curve.viscosity(np.array([1e-8, 1.0, 1e300]))
+    assert eta[0] == pytest.approx(1.0) and np.all(np.diff(eta) > 0) and eta[-1] <= 10.0
+
+
+@pytest.mark.parametrize("curve", [
+    CrossCurve(zero_shear_viscosity=0.0, infinite_shear_viscosity=0.4, time_constant=6.6,
+               rate_exponent=196.65),
+    CarreauCurve(zero_shear_viscosity=0.0, infinite_shear_viscosity=5.8e6, time_constant=1112.0,
+                 power_law_index=1.3e-5, yasuda_exponent=1.59)])
+def test_regression_shear_thickening_keeps_its_digits_near_eta_0(curve):
+    # eta_inf + (eta_0 - eta_inf) w lost every digit here (eta = 1e-282 against eta_inf 0.4).
+    rate = 0.0056 if curve.name == "cross" else 9.6e-42
+    for stress in (False, True):
+        got = (curve.shear_stress if stress else curve.viscosity)(rate)
+        assert flow_reference.agrees(got, flow_reference.exact(curve, rate, stress)), got
+
+
+@pytest.mark.parametrize("params, rate", [
+    # Carreau with n > 1: eta = 1e314 overflows, its stress 1.4e280 does not.
+    (dict(zero_shear_viscosity=6.6e9, infinite_shear_viscosity=0.006, time_constant=3.46e6,
+          power_law_index=272140.0, yasuda_exponent=0.129), 3.6e-34),
+    # a Yasuda exponent of 5e-324 at lambda = 0: (n - 1)/a * 0 was inf * 0.
+    (dict(zero_shear_viscosity=1.2e6, infinite_shear_viscosity=3.9e3, time_constant=0.0,
+          power_law_index=0.0, yasuda_exponent=5e-324), 1.2e171),
+    # lambda rate = 1e313 overflowed to inf; ln(lambda rate) does not.
+    (dict(zero_shear_viscosity=1.42, infinite_shear_viscosity=0.0, time_constant=1.85e6,
+          power_law_index=0.0298, yasuda_exponent=1.6e6), 6.7e307),
+])
+def test_regression_carreau_beyond_the_floats_on_the_way(params, rate):
+    curve = CarreauCurve(**params)
+    for stress in (False, True):
+        got = (curve.shear_stress if stress else curve.viscosity)(rate)
+        assert flow_reference.agrees(got, flow_reference.exact(curve, rate, stress)), got
+
+
+def test_regression_cross_where_lambda_rate_leaves_the_floats():
+    # lambda rate overflowed (1e310) or underflowed (1e-325) though x^m = 1.01 or 0.995.
+    for params, rate in [((7.6e9, 6.3e6, 9.6e6, 2.0e-5), 6.5e303),
+                         ((3.7e9, 1.9e5, 1.7e-5, 7.3e-6), 7.7e-321)]:
+        curve = CrossCurve(**dict(zip(("zero_shear_viscosity", "infinite_shear_viscosity",
+                                       "time_constant", "rate_exponent"), params)))
+        for stress in (False, True):
+            got = (curve.shear_stress if stress else curve.viscosity)(rate)
+            assert flow_reference.agrees(got, flow_reference.exact(curve, rate, stress)), got

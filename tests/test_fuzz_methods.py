@@ -35,6 +35,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+import flow_reference
 import solderpaste
 from solderpaste.core.errors import SolderpasteError
 
@@ -75,7 +76,7 @@ MODELS = {kind: {name: _load(kind, name) for name in _names(kind)} for kind in K
 #: values, checked by their own tests) and the relaxations (whose run time grows with
 #: theirs): a model is fuzzed at its defaults and at drawn parameters alike.
 UNDRAWN = {("distribution", "empirical"), ("distribution", "mixture")}
-UNDRAWN_KINDS = {"relaxation", "flow-curve", "motion", "resistance"}
+UNDRAWN_KINDS = {"relaxation", "motion", "resistance"}
 #: An unbounded side of a declared range is drawn up to this factor from the default.
 SPAN = 1e6
 #: Distributions take their sizes within this factor of the default (radii of 5e-324 m, say,
@@ -712,7 +713,11 @@ def test_flow_curve_methods(examples):
         assert out.shape == r.shape
         assert np.array_equal(np.isnan(out), ~finite), "NaN where the rate was finite"
         moderate = finite & (np.abs(r) >= 1e-200) & (np.abs(r) <= 1e200)
-        assert np.all(np.isfinite(out[moderate]))
+        # Finite at moderate rates, but for a drawn curve whose stress there is beyond the
+        # floats (a power law of index 1025 at 2/s): inf exactly where the exact value is.
+        for where in np.flatnonzero(moderate & ~np.isfinite(out)):
+            want = flow_reference.exact(curve, abs(float(r.flat[where])), stress)
+            assert want is not None and want > flow_reference.MAX, (out.flat[where], want)
         if stress:
             assert np.all(np.sign(out[finite & (r != 0)]) == np.sign(r[finite & (r != 0)])) \
                 or curve.yield_stress == 0.0  # odd, and of the rate's sign

@@ -24,6 +24,7 @@ from typing import ClassVar
 import numpy as np
 
 from solderpaste.core.flow_curve import FlowCurve
+from solderpaste.core.errors import ParameterError
 from solderpaste.core.parameters import Parameter
 
 __all__ = ["CassonCurve", "HerschelBulkleyCurve", "CrossCurve", "CarreauCurve",
@@ -47,6 +48,72 @@ _N = Parameter("power_law_index", 0.5, "1", "power-law index n (< 1 shear thinni
 
 def _even_integer(x: float) -> bool:
     return float(x).is_integer() and int(x) % 2 == 0
+
+
+_TINY = float(np.finfo(float).tiny)
+
+
+def _normal(x):
+    """Where ``x`` is a normal float or zero: no overflow, and no digits lost to underflow."""
+    x = np.abs(x)
+    return (x == 0.0) | ((x >= _TINY) & (x < np.inf))
+
+
+def _log_product(c: float, rate):
+    """``(c rate, ln(c rate))`` for ``c >= 0`` and positive rates; the logarithm as
+    ``ln c + ln rate`` where the product overflows or underflows (a time constant of 1e7 s at
+    a rate of 1e303/s)."""
+    with np.errstate(over="ignore", under="ignore", divide="ignore"):
+        x = c * np.asarray(rate, dtype=float)
+        log_x = np.log(x)
+        if c > 0.0:
+            off = ~_normal(x) | (x == 0.0)
+            if off.any():
+                log_x[off] = math.log(c) + np.log(rate[off])
+    return x, log_x
+
+
+def _scaled_power(k: float, rate, n: float):
+    """``k rate^n`` on positive rates: 0 for ``k = 0`` (not ``0 * inf``), and from logs where
+    ``rate^n`` or the product overflows or underflows (a consistency of 1e-6 with
+    ``rate^n = 1e310``, or a subnormal stress at a small rate); directly, to the last digit,
+    everywhere else."""
+    if k == 0.0:
+        return np.zeros(np.shape(rate))
+    with np.errstate(over="ignore", under="ignore"):
+        power = np.asarray(rate, dtype=float) ** n
+        out = k * power
+        off = ~(_normal(power) & _normal(out)) | (out == 0.0)
+        if off.any():
+            out[off] = np.exp(math.log(k) + n * np.log(rate[off]))
+    return out
+
+
+def _between(low: float, high: float, weight, log_weight, rate=None):
+    """``(low + (high - low) w)``, times ``rate`` where one is given, for ``low <= high`` and a
+    weight ``w >= 0`` (``log_weight`` its logarithm): a sum of non-negative terms, so no digits
+    are lost however far apart the two plateaus are. Directly where every step is a normal
+    float; from logs where one overflows or underflows (a weight of 1e-320, or a viscosity
+    beyond the floats whose stress is not), so nothing is lost there either."""
+    with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
+        weight = np.asarray(weight, dtype=float)
+        term = (high - low) * weight
+        out = low + term
+        if rate is not None:
+            out = out * rate
+        # Below the normal floats, zeros included, the sum is taken again from logs (a zero
+        # there may be an underflow); so is every weight or term that left them.
+        off = ~(out >= _TINY) | np.isinf(out)
+        if high > low:
+            nonzero = log_weight > -np.inf
+            off |= (np.isinf(weight) | np.isinf(term)
+                    | (nonzero & ((weight < _TINY) | (term < _TINY))))
+        if off.any():
+            base = low if rate is None else low * rate[off]
+            log_scale = 0.0 if rate is None else np.log(rate[off])
+            out[off] = base + (np.exp(math.log(high - low) + log_weight[off] + log_scale)
+                               if high > low else 0.0)
+    return out
 
 
 class CassonCurve(FlowCurve):
@@ -92,7 +159,10 @@ class CassonCurve(FlowCurve):
     parameters = (_YIELD, _ETA_INF)
 
     def _shear_stress(self, rate):
-        return (math.sqrt(self.yield_stress) + np.sqrt(self.infinite_shear_viscosity * rate)) ** 2
+        # sqrt(eta) sqrt(rate): the product eta rate may overflow or underflow where its root
+        # does not.
+        return (math.sqrt(self.yield_stress)
+                + math.sqrt(self.infinite_shear_viscosity) * np.sqrt(rate)) ** 2
 
     def _viscosity(self, rate):
         return (np.sqrt(self.yield_stress / rate) + math.sqrt(self.infinite_shear_viscosity)) ** 2
@@ -144,11 +214,11 @@ class HerschelBulkleyCurve(FlowCurve):
     parameters = (_YIELD, _K, _N)
 
     def _shear_stress(self, rate):
-        return self.yield_stress + self.consistency * rate ** self.power_law_index
+        return self.yield_stress + _scaled_power(self.consistency, rate, self.power_law_index)
 
     def _viscosity(self, rate):
         return (self.yield_stress / rate
-                + self.consistency * rate ** (self.power_law_index - 1.0))
+                + _scaled_power(self.consistency, rate, self.power_law_index - 1.0))
 
     @property
     def yield_stress(self) -> float:  # type: ignore[override]
@@ -203,10 +273,10 @@ class PowerLawCurve(FlowCurve):
     parameters = (Parameter("consistency", 1000.0, "Pa s", _K.description, low=0.0), _N)
 
     def _shear_stress(self, rate):
-        return self.consistency * rate ** self.power_law_index
+        return _scaled_power(self.consistency, rate, self.power_law_index)
 
     def _viscosity(self, rate):
-        return self.consistency * rate ** (self.power_law_index - 1.0)
+        return _scaled_power(self.consistency, rate, self.power_law_index - 1.0)
 
     @property
     def zero_shear_viscosity(self) -> float:  # type: ignore[override]
@@ -259,9 +329,10 @@ class CrossCurve(FlowCurve):
         \\eta = \\eta_\\infty + \\frac{\\eta_0 - \\eta_\\infty}{1 + (\\lambda\\dot\\gamma)^m},
         \\qquad \\tau = \\eta \\dot\\gamma
 
-    Accurate at both ends: ``(lambda gamma_dot)^m`` overflowing at very high rates gives the
-    plateau ``eta_inf`` exactly, and at very low rates the fraction tends to ``eta_0 - eta_inf``
-    without cancellation.
+    Accurate at both ends: the fractions ``1/(1 + x^m)`` and ``x^m/(1 + x^m)``
+    (``x = lambda gamma_dot``) come from ``log x`` (``numpy.logaddexp``), so ``x^m`` never
+    overflows, and the viscosity is summed up from the lower plateau (positive terms only),
+    so a shear-thickening curve (``eta_0 < eta_inf``) loses no digits near ``eta_0`` either.
 
     Parameters
     ----------
@@ -294,13 +365,26 @@ class CrossCurve(FlowCurve):
                   Parameter("rate_exponent", 1.0, "1", "exponent m of the rate", low=0.0,
                             low_inclusive=False))
 
-    def _viscosity(self, rate):
+    def _viscosity(self, rate, times=None):
+        # The curve is written from its lower plateau up (positive terms only, whichever
+        # plateau is lower), with the weights 1/(1 + x^m) and x^m/(1 + x^m) = 1/(1 + x^-m)
+        # directly, and from log x (no overflow of x^m) where they leave the normal floats.
         eta_0, eta_inf = self.zero_shear_viscosity, self.infinite_shear_viscosity
-        return eta_inf + (eta_0 - eta_inf) / (1.0 + (self.time_constant * rate)
-                                              ** self.rate_exponent)
+        x, log_x = _log_product(self.time_constant, rate)
+        with np.errstate(divide="ignore", over="ignore", under="ignore"):
+            m_log_x = self.rate_exponent * log_x
+            normal = _normal(x) & (x > 0.0)
+            x_m = np.where(normal, x, np.inf) ** self.rate_exponent
+            beyond = ~normal  # lambda rate left the floats (or is 0): x^m from its log
+            x_m[beyond] = np.exp(m_log_x[beyond])
+            if eta_0 >= eta_inf:
+                return _between(eta_inf, eta_0, 1.0 / (1.0 + x_m),
+                                -np.logaddexp(0.0, m_log_x), times)
+            return _between(eta_0, eta_inf, 1.0 / (1.0 + 1.0 / x_m),
+                            -np.logaddexp(0.0, -m_log_x), times)
 
     def _shear_stress(self, rate):
-        return self._viscosity(rate) * rate
+        return self._viscosity(rate, times=rate)
 
     @property
     def zero_shear_viscosity(self) -> float:  # type: ignore[override]
@@ -324,7 +408,9 @@ class CarreauCurve(FlowCurve):
     The bracket is evaluated as ``exp((n - 1)/a * log(1 + exp(a log(lambda gamma_dot))))``
     (``numpy.logaddexp``): it neither overflows when ``(lambda gamma_dot)^a`` exceeds the
     largest float, where the factor is still representable (``(lambda gamma_dot)^(n-1)``), nor
-    loses digits as ``lambda gamma_dot -> 0``.
+    loses digits as ``lambda gamma_dot -> 0``. A shear-thickening curve (``eta_0 < eta_inf``,
+    allowed for ``n <= 1`` only: with ``n > 1`` its viscosity would turn negative) is summed
+    from ``eta_0`` up, with ``1 - f`` from ``expm1``, so no digits are lost there either.
 
     Parameters
     ----------
@@ -366,18 +452,50 @@ class CarreauCurve(FlowCurve):
     fit_parameters: ClassVar[tuple[str, ...]] = (
         "zero_shear_viscosity", "infinite_shear_viscosity", "time_constant", "power_law_index")
 
-    def _factor(self, rate):
-        a = self.yasuda_exponent
-        with np.errstate(divide="ignore"):
-            log_x = np.log(self.time_constant * rate)
-        return np.exp((self.power_law_index - 1.0) / a * np.logaddexp(0.0, a * log_x))
+    def _check_parameters(self) -> None:
+        eta_0, eta_inf = self._params["zero_shear_viscosity"], self._params["infinite_shear_viscosity"]
+        n = self._params["power_law_index"]
+        if n > 1.0 and eta_0 < eta_inf:
+            raise ParameterError(
+                f"{self._owner()}: zero_shear_viscosity = {eta_0!r} Pa s is below "
+                f"infinite_shear_viscosity = {eta_inf!r} Pa s with power_law_index = {n!r} > 1: "
+                "the bracket grows without bound, so the viscosity would turn negative at high "
+                "shear rates. Use power_law_index <= 1 (a shear-thickening curve between the two "
+                "plateaus), or zero_shear_viscosity >= infinite_shear_viscosity.")
 
-    def _viscosity(self, rate):
+    def _log_factor(self, rate):
+        """``ln [1 + (lambda rate)^a]^((n-1)/a)``, from ``ln(lambda rate)``; 0 (a factor of 1)
+        where ``lambda rate = 0`` or ``n = 1``, however small ``a`` is."""
+        a, n = self.yasuda_exponent, self.power_law_index
+        if n == 1.0:
+            return np.zeros(np.shape(rate))
+        log_x = _log_product(self.time_constant, rate)[1]
+        with np.errstate(divide="ignore", over="ignore"):
+            # (ln(1 + x^a))/a first: (n - 1)/a alone may overflow where the bracket is 0.
+            return (n - 1.0) * (np.logaddexp(0.0, a * log_x) / a)
+
+    def _viscosity(self, rate, times=None):
         eta_0, eta_inf = self.zero_shear_viscosity, self.infinite_shear_viscosity
-        return eta_inf + (eta_0 - eta_inf) * self._factor(rate)
+        log_f = self._log_factor(rate)
+        with np.errstate(over="ignore", under="ignore", divide="ignore"):
+            if eta_0 >= eta_inf:  # eta_inf + (eta_0 - eta_inf) f
+                return _between(eta_inf, eta_0, np.exp(log_f), log_f, times)
+            # eta_0 < eta_inf and n <= 1 (checked): eta_0 + (eta_inf - eta_0)(1 - f)
+            rest = -np.expm1(log_f)
+            log_rest = np.log(rest)
+            # 1 - f below the normal floats: ln(1 - f) = ln(-ln f) = ln(1 - n) + ln(z) - ln(a),
+            # with z = ln(1 + x^a) = x^a there.
+            fine = _normal(rest) & (rest > 0.0)
+            if not fine.all():
+                a = self.yasuda_exponent
+                log_z = a * _log_product(self.time_constant, rate[~fine])[1]
+                log_rest[~fine] = math.log1p(-self.power_law_index) + log_z - math.log(a)
+            return _between(eta_0, eta_inf, rest, log_rest, times)
 
     def _shear_stress(self, rate):
-        return self._viscosity(rate) * rate
+        # With n > 1 the viscosity may overflow where the stress, eta rate, does not: the
+        # rate goes into the logs too.
+        return self._viscosity(rate, times=rate)
 
     @property
     def zero_shear_viscosity(self) -> float:  # type: ignore[override]
