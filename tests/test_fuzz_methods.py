@@ -76,7 +76,7 @@ MODELS = {kind: {name: _load(kind, name) for name in _names(kind)} for kind in K
 #: values, checked by their own tests) and the relaxations (whose run time grows with
 #: theirs): a model is fuzzed at its defaults and at drawn parameters alike.
 UNDRAWN = {("distribution", "empirical"), ("distribution", "mixture")}
-UNDRAWN_KINDS = {"relaxation", "motion", "resistance"}
+UNDRAWN_KINDS = {"relaxation", "resistance"}
 #: An unbounded side of a declared range is drawn up to this factor from the default.
 SPAN = 1e6
 #: Distributions take their sizes within this factor of the default (radii of 5e-324 m, say,
@@ -623,6 +623,10 @@ def test_motion_strokes(examples):
         if err is None:
             assert np.all(np.diff(tp) > 0) and np.all((tp >= a) & (tp <= b))
         pieces, err = call("motion", law.pieces, a, b, names=names)
+        if interval_ok and err is not None:
+            # The displacement at an end beyond the floats (2 m/s for 1e308 s): refused too.
+            assert "overflows" in str(err), err
+            interval_ok = False
         # (an empty interval t0 == t1 has one breakpoint and needs no turning points)
         assert (err is None) == (interval_ok or (err is None and a == b)), err
         position_ok = not is_junk(position) and math.isfinite(x)
@@ -652,7 +656,7 @@ def test_motion_strokes(examples):
             # time_at on brackets known to hold their level: inside each monotone piece.
             lo, hi = pieces.breakpoints[:-1], pieces.breakpoints[1:]
             va, vb = pieces.displacements[:-1], pieces.displacements[1:]
-            level = va + 0.5 * (vb - va)
+            level = 0.5 * va + 0.5 * vb  # (vb - va may overflow)
             t, err = call("motion", law.time_at, level, lo, hi, names=("level", "lo", "hi"))
             assert err is None, err
             assert np.all((t >= lo) & (t <= hi)) and np.all(np.isfinite(t))

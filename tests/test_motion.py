@@ -458,3 +458,28 @@ def test_a_law_reporting_a_turning_point_twice_is_reported_as_a_plugin_bug():
 
     with pytest.raises(PluginError, match="twice"):
         Broken(speed=0.02).crossings(0.0, 0.0, 1.0)
+
+
+# -- found at drawn parameters (the method fuzzer) ------------------------------------------------
+@pytest.mark.parametrize("method", ["displacement", "pieces", "crossings", "time_at"])
+def test_regression_a_displacement_beyond_the_floats_is_refused_by_name(method):
+    # S = V0 t = 3.6e308 m at 2 m/s and t = 1.8e308 s was a silent inf.
+    law = solderpaste.load("motion", "constant", speed=2.0)
+    t = 1.7976931348623157e308
+    call = {"displacement": lambda: law.displacement(t),
+            "pieces": lambda: law.pieces(0.0, t),
+            "crossings": lambda: law.crossings(0.0, 0.0, t),
+            "time_at": lambda: law.time_at(0.0, 0.0, t)}[method]
+    with pytest.raises(ParameterError, match=r"t = 1.79.*e\+308 s is not allowed; the "
+                                             r"displacement overflows"):
+        call()
+
+
+def test_regression_a_sinusoid_without_vibration_needs_no_phase():
+    # A = 0: the phase omega t overflows at t = 1e306 s, but 0 * sin(omega t) is 0 anyway.
+    law = solderpaste.load("motion", "sinusoidal", speed=0.02, amplitude=0.0)
+    t = 1e306
+    assert law.displacement(t) == 0.02 * t and law.velocity(t) == 0.02
+    assert law.acceleration(t) == 0.0
+    pieces = law.pieces(0.0, 1.7976931348623157e308)
+    assert pieces.count == 1 and pieces.displacements[-1] == 0.02 * 1.7976931348623157e308

@@ -313,8 +313,9 @@ class MotionLaw(Model):
                                      "be finite.")
         if np.any(lo > hi):
             raise ParameterError(f"{owner}: every bracket needs lo <= hi.")
-        hlo = np.asarray(self._displacement(lo), dtype=float) - level
-        hhi = np.asarray(self._displacement(hi), dtype=float) - level
+        with np.errstate(over="ignore"):
+            hlo = self._finite(self._displacement, lo, "time_at displacement") - level
+            hhi = self._finite(self._displacement, hi, "time_at displacement") - level
         if np.any(np.sign(hlo) * np.sign(hhi) > 0):
             raise ParameterError(f"time_at of {self._owner()}: a bracket does not hold its level "
                                  "(the displacement minus the level has one sign at both ends).")
@@ -340,9 +341,24 @@ class MotionLaw(Model):
             bad = float(arr[~np.isfinite(arr)].flat[0]) if arr.ndim else float(arr)
             raise ParameterError(f"{what} of {self._owner()}: t = {bad!r} is not allowed; every "
                                  "time must be a finite number of seconds.")
-        out = np.asarray(kernel(arr), dtype=float)
-        out = np.broadcast_to(out, arr.shape) if out.shape != arr.shape else out
+        out = self._finite(kernel, arr, what)
         return float(out) if arr.ndim == 0 else out
+
+    def _finite(self, kernel, t, what: str):
+        """``kernel(t)`` broadcast to ``t``'s shape, or :class:`ParameterError` where a finite
+        time gives a value beyond the floats (``S = V0 t`` at 1e308 s and 2 m/s): refused,
+        not a silent inf."""
+        import numpy as np
+
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = np.asarray(kernel(t), dtype=float)
+        out = np.broadcast_to(out, np.shape(t)) if out.shape != np.shape(t) else out
+        if not np.all(np.isfinite(out)):
+            bad = float(np.broadcast_to(t, out.shape)[~np.isfinite(out)].flat[0])
+            raise ParameterError(f"{what} of {self._owner()}: t = {bad!r} s is not allowed; the "
+                                 f"{what.split()[-1]} overflows there (it is beyond the largest "
+                                 "float). Shift the time origin closer to the stroke.")
+        return out
 
     def _interval(self, t0: Any, t1: Any, what: str) -> tuple[float, float]:
         import math
@@ -389,14 +405,15 @@ class MotionLaw(Model):
 
         if t0 == t1:
             empty8 = np.empty(0, dtype=np.int8)
-            return MonotonePieces(np.array([t0]), np.atleast_1d(self._displacement(np.array([t0]))),
+            t = np.array([t0])
+            return MonotonePieces(t, self._finite(self._displacement, t, "pieces displacement"),
                                   empty8, np.ones(1, dtype=np.int8))
         tp = self._checked_turning_points(t0, t1)
         start_turns = bool(tp.size and tp[0] == t0)
         end_turns = bool(tp.size and tp[-1] == t1)
         inner = tp[(tp > t0) & (tp < t1)]
         b = np.concatenate(([t0], inner, [t1]))
-        v = np.asarray(self._displacement(b), dtype=float)
+        v = self._finite(self._displacement, b, "pieces displacement")
         m = b.size - 1
         # The direction of the piece with the largest displacement change is the best
         # resolved; the others follow by alternation (each turning point is one change of

@@ -196,19 +196,27 @@ class SinusoidalVibration(MotionLaw):
                                  f"below {np.finfo(float).max / self.angular_frequency:.3g} s).")
         return phase
 
+    # Without a vibration (A = 0 or f = 0) the vibration terms are exactly 0 at any time: the
+    # phase, which may overflow far from t = 0, is not needed there.
     def _displacement(self, t):
         import numpy as np
 
+        if self.vibration_speed == 0.0:
+            return self.speed * t
         return self.speed * t + self.amplitude * np.sin(self._phase(t))
 
     def _velocity(self, t):
         import numpy as np
 
+        if self.vibration_speed == 0.0:
+            return np.full_like(t, self.speed)
         return self.speed + self.vibration_speed * np.cos(self._phase(t))
 
     def _acceleration(self, t):
         import numpy as np
 
+        if self.vibration_speed == 0.0:
+            return np.zeros_like(t)
         return -self.acceleration_modulus * np.sin(self._phase(t))
 
     def _turning_points(self, t0, t1):
