@@ -76,7 +76,7 @@ MODELS = {kind: {name: _load(kind, name) for name in _names(kind)} for kind in K
 #: values, checked by their own tests) and the relaxations (whose run time grows with
 #: theirs): a model is fuzzed at its defaults and at drawn parameters alike.
 UNDRAWN = {("distribution", "empirical"), ("distribution", "mixture")}
-UNDRAWN_KINDS = {"relaxation", "resistance"}
+UNDRAWN_KINDS = {"relaxation"}
 #: An unbounded side of a declared range is drawn up to this factor from the default.
 SPAN = 1e6
 #: Distributions take their sizes within this factor of the default (radii of 5e-324 m, say,
@@ -761,7 +761,7 @@ def test_resistance_functions(examples):
            errors_policy(), st.one_of(st.sampled_from(["squeeze", "shear"]), junk), st.data())
     def check(name, method, xi, lam, errors, which, data):
         model = drawn(data, "resistance", name)
-        names = ("xi", "lam", "errors", "which")
+        names = ("xi", "lam", "errors", "which", "terms")
         if method == "error":
             out, err = call("resistance", model.error_estimate, unwrap(xi), unwrap(lam),
                             which=unwrap(which), errors=errors, names=names)
@@ -774,19 +774,33 @@ def test_resistance_functions(examples):
             assert err is not None, f"accepted {xi!r}, {lam!r}, {errors!r}, {which!r}"
         else:
             valid = _valid_pairs(model, xi, lam)
+            # Where the model at its defaults declares itself fit (and the drawn one too), an
+            # asymptote is a resistance; beyond, one that turns non-positive is refused.
+            fit = valid & MODELS["resistance"][name].in_declared_range(
+                unwrap(xi), unwrap(lam), which=method if method != "error" else "squeeze")
+            asymptote = method != "error" and model.lubrication_limit(method) is not None
             if errors == "raise" and valid.all() and model.params.get("beyond_max_gap") != "raise":
-                assert err is None, err
+                # (a series may be set to raise where it has not converged: drawn terms = 8)
+                assert err is None or (model.params.get("unconverged") == "raise"
+                                       and "has not converged" in str(err)) \
+                    or (asymptote and not fit.all() and method != "error"
+                        and "not a positive resistance" in str(err)), err
             if err is None:
                 out = np.asarray(out)
                 assert out.shape == valid.shape
                 if method != "error":
                     # Inside the declared range: finite and positive. Beyond an asymptote's
-                    # max_gap it is evaluated anyway with a warning (the default policy): no
-                    # NaN there; NaN exactly outside the domain (errors="nan").
-                    declared = valid & model.in_declared_range(unwrap(xi), unwrap(lam),
-                                                               which=method)
+                    # max_gap it is evaluated anyway with a warning (the default policy), or
+                    # NaN (beyond_max_gap="nan", or a formula no longer positive there with
+                    # errors="nan"); never a non-positive number. NaN exactly outside the
+                    # domain (errors="nan").
+                    declared = fit & model.in_declared_range(unwrap(xi), unwrap(lam),
+                                                             which=method)
                     assert np.all(np.isfinite(out[declared]) & (out[declared] > 0))
-                    assert not np.isnan(out[valid]).any()
+                    beyond_nan = model.params.get("beyond_max_gap") == "nan" or (
+                        asymptote and errors == "nan")
+                    assert beyond_nan or not np.isnan(out[valid]).any()
+                    assert np.all(np.isnan(out[valid]) | (out[valid] > 0))
                     assert np.all(np.isnan(out[~valid]))
                 elif method == "error":
                     assert np.all(np.isnan(out[valid]) | (out[valid] >= 0))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 import subprocess
 import sys
 import warnings
@@ -75,8 +76,15 @@ def test_asymptote_beyond_its_declared_gap_warns_raises_or_gives_nan():
     model = thesis.ThesisAsymptote()
     # equal spheres: epsilon = delta/r_e = xi; at 1.5 the logarithm of (6.26) is negative
     with pytest.warns(LubricationRangeWarning, match=r"epsilon = delta/r_e \(6.24\) < 1"):
-        value = model.shear(1.5, 1.0)
-    assert value == pytest.approx(-np.log(1.5) / 6)
+        value = model.squeeze(1.5, 1.0)
+    assert value == pytest.approx(2 * 0.25 / (2 * 1.5))
+    # ... but a force across of -ln(1.5)/6 is no resistance: refused, or NaN, even so.
+    with pytest.warns(LubricationRangeWarning), \
+            pytest.raises(ParameterError, match=r"xi = 1.5 \(lam = 1.0\) is not allowed; the "
+                                                r"asymptote gives -0.06758 there"):
+        model.shear(1.5, 1.0)
+    with pytest.warns(LubricationRangeWarning):
+        assert np.isnan(model.shear([0.5, 1.5], 1.0, errors="nan")).tolist() == [False, True]
     with pytest.raises(ParameterError, match="beyond the asymptote's range"):
         model.replace(beyond_max_gap="raise").shear(1.5, 1.0)
     assert np.isnan(model.replace(beyond_max_gap="nan").squeeze(1.5, 1.0))
@@ -342,3 +350,24 @@ def test_docstring_examples_run(module):
 
     result = doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_regression_the_thesis_asymptote_cannot_be_declared_past_epsilon_1():
+    # max_gap = 2 declared ln(1/epsilon) < 0 a resistance (the fuzzer drew it).
+    with pytest.raises(ParameterError, match=r"'max_gap' = 2.0 is not allowed; it must be a finite real number in \(0, 1\]"):
+        thesis.ThesisAsymptote(max_gap=2.0)
+
+
+@pytest.mark.parametrize("name, params, xi", [
+    ("sphere-wall", {}, 1e300),  # the near-wall parallel series, -367.5 there
+    ("jeffrey-onishi-near-field", {"order": "logarithm", "max_gap": 3.0}, 2.0),
+])
+def test_regression_an_asymptote_that_is_no_longer_positive_is_refused(name, params, xi):
+    model = solderpaste.load("resistance", name, **params)
+    lam = np.inf if name == "sphere-wall" else 1.0
+    which = "shear" if name == "sphere-wall" else "squeeze"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", LubricationRangeWarning)
+        with pytest.raises(ParameterError, match=rf"xi = {re.escape(repr(xi))} .*not a positive resistance"):
+            getattr(model, which)(xi, lam)
+        assert np.isnan(getattr(model, which)(xi, lam, errors="nan"))

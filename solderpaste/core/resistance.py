@@ -34,7 +34,10 @@ Domain and policies
 - An asymptote declares the largest gap it is meant for (``max_gap``, in the measure the
   model names in :attr:`PairResistance.gap_measure`); beyond it the model warns
   (:class:`LubricationRangeWarning`, the default), raises, or returns NaN
-  (``beyond_max_gap``).
+  (``beyond_max_gap``). Wherever it is evaluated, a truncated expansion that is no longer
+  positive there (``ln(1/epsilon)`` past ``epsilon = 1``) is no resistance: refused with a
+  :class:`~solderpaste.core.errors.ParameterError` naming ``xi``, or NaN with
+  ``errors="nan"``, never returned as a number.
 - A series evaluation checks its own convergence and reports an error estimate
   (:meth:`PairResistance.error_estimate`); one that misses its tolerance warns
   (:class:`SeriesConvergenceWarning`) or raises, per its model's parameters.
@@ -88,10 +91,11 @@ BEYOND_MAX_GAP = Parameter(
     "'raise' refuses, 'nan' returns NaN", kind="str", choices=("warn", "raise", "nan"))
 
 
-def max_gap_parameter(default: float, measure: str) -> Parameter:
-    """The ``max_gap`` parameter of an asymptote, bounding the gap measured as ``measure``."""
+def max_gap_parameter(default: float, measure: str, high: float = 1e3) -> Parameter:
+    """The ``max_gap`` parameter of an asymptote, bounding the gap measured as ``measure``
+    (at most ``high``: where the formula is known to stop being a resistance)."""
     return Parameter("max_gap", default, "1", f"largest gap the asymptote is meant for, as "
-                     f"{measure}", low=0.0, high=1e3, low_inclusive=False)
+                     f"{measure}", low=0.0, high=high, low_inclusive=False)
 
 
 def _is_xarray(x: Any) -> bool:
@@ -402,9 +406,13 @@ class PairResistance(Model):
             beyond = valid & (measure >= limit)
             if beyond.any():
                 policy = self._params.get("beyond_max_gap", "warn")
-                message = (f"{which} of {self._owner()}: {int(beyond.sum())} of {beyond.size} "
-                           f"gaps are beyond the asymptote's range {self.gap_measure} < {limit:g}"
-                           f" (largest {float(np.max(measure[beyond])):.4g})")
+                first = np.flatnonzero(beyond.ravel())[0]
+                message = (f"{which} of {self._owner()}: xi = {float(xi.flat[first])!r} (lam = "
+                           f"{float(lam.flat[first])!r}) is beyond the asymptote's range "
+                           f"{self.gap_measure} < {limit:g}, max_gap = "
+                           f"{self._params.get('max_gap')!r}; so are {int(beyond.sum())} of "
+                           f"{beyond.size} gaps (largest measure "
+                           f"{float(np.max(measure[beyond])):.4g})")
                 if policy == "warn":
                     warnings.warn(message + "; the formula is evaluated anyway.",
                                   LubricationRangeWarning, stacklevel=4)
@@ -422,6 +430,8 @@ class PairResistance(Model):
             else:
                 kernel = self._squeeze if which == "squeeze" else self._shear
                 value = kernel(sub_xi, sub_lam)
+                if limit is not None:
+                    value = self._positive(which, value, sub_xi, sub_lam, errors)
             if valid.all():
                 out = np.asarray(value, dtype=float).reshape(xi.shape)
             else:
@@ -429,6 +439,29 @@ class PairResistance(Model):
         if isolated.any():
             out[isolated] = 0.0 if estimate else 1.0
         return float(out) if scalar else out
+
+    def _positive(self, which, value, xi, lam, errors):
+        """An asymptote's values, where each is a resistance (> 0). Far enough from contact a
+        truncated expansion turns zero or negative (``ln(1/epsilon)`` past ``epsilon = 1``, the
+        near-field series' logarithm): that is no resistance, so it is refused, or NaN with
+        ``errors="nan"``, whatever ``max_gap`` and ``beyond_max_gap`` say."""
+        import numpy as np
+
+        value = np.array(value, dtype=float, copy=True).reshape(np.shape(xi))
+        bad = ~(value > 0.0)
+        if bad.any():
+            if errors == "raise":
+                first = np.flatnonzero(bad.ravel())[0]
+                raise ParameterError(
+                    f"{which} of {self._owner()}: xi = {float(xi.flat[first])!r} (lam = "
+                    f"{float(lam.flat[first])!r}) is not allowed; the asymptote gives "
+                    f"{float(value.flat[first]):.4g} there ({int(bad.sum())} of {bad.size} "
+                    "gaps), not a positive resistance: the gap is beyond where the formula "
+                    f"holds. Lower max_gap (now {self._params.get('max_gap')!r}) so that such "
+                    "gaps fall under beyond_max_gap, pass errors='nan', or use an exact model "
+                    "(e.g. 'jeffrey-onishi').")
+            value[bad] = np.nan
+        return value
 
     def _domain_error(self, which, xi, lam, ok_xi, ok_lam, below, floor):
         import numpy as np

@@ -540,7 +540,9 @@ class ThesisAsymptote(PairResistance):
     ln(1/epsilon)``. For ``lam = inf`` (a wall, ``xi = delta/a1``): ``1/xi`` and
     ``(8/15) ln(2/xi)``, the thesis' (3.6).
 
-    Declared for ``epsilon < max_gap`` (1 by default, where ``ln(1/epsilon)`` changes sign).
+    Declared for ``epsilon < max_gap`` (1 by default and at most, where ``ln(1/epsilon)``
+    changes sign); a gap where either force is not positive is refused (or NaN with
+    ``errors="nan"``), whatever ``beyond_max_gap`` says.
 
     Examples
     --------
@@ -557,7 +559,9 @@ class ThesisAsymptote(PairResistance):
         Parameter("across", "6.23", "", "the force across the line of centres: '6.23' (with "
                   "the unequal-radius term) or '6.25' (without, as in (6.30)-(6.32))",
                   kind="str", choices=_FORMS),
-        max_gap_parameter(1.0, "epsilon = delta/r_e, r_e = 2 a1 a2/(a1 + a2) (6.24)"),
+        # At most 1: beyond epsilon = 1 the force across, ln(1/epsilon), is negative.
+        max_gap_parameter(1.0, "epsilon = delta/r_e, r_e = 2 a1 a2/(a1 + a2) (6.24)",
+                          high=1.0),
         BEYOND_MAX_GAP,
     )
 
