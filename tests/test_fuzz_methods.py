@@ -73,10 +73,11 @@ def _names(kind: str) -> list[str]:
 MODELS = {kind: {name: _load(kind, name) for name in _names(kind)} for kind in KINDS}
 
 #: Parameters drawn from their declared domains, for every model but these (structured
-#: values, checked by their own tests) and the relaxations (whose run time grows with
-#: theirs): a model is fuzzed at its defaults and at drawn parameters alike.
+#: values, checked by their own tests): a model is fuzzed at its defaults and at drawn
+#: parameters alike (a relaxation at drawn parameters with a cap on its sweeps, since its
+#: run time grows with theirs), in every family but those in UNDRAWN_KINDS (none now).
 UNDRAWN = {("distribution", "empirical"), ("distribution", "mixture")}
-UNDRAWN_KINDS = {"relaxation"}
+UNDRAWN_KINDS: set = set()
 #: An unbounded side of a declared range is drawn up to this factor from the default.
 SPAN = 1e6
 #: Distributions take their sizes within this factor of the default (radii of 5e-324 m, say,
@@ -877,9 +878,9 @@ def test_relaxation_relax(examples):
            st.one_of(st.sampled_from([1e-4, 1e-2, 0.5, 1e-300, 1e300]), st.floats(1e-6, 1.0),
                      st.sampled_from([0.0, -1.0, math.nan, math.inf]), junk),
            st.one_of(st.integers(0, 12), st.sampled_from([-1, 2.5]), junk),
-           st.one_of(st.just("rng"), junk), st.booleans())
-    def check(name, n, boundary, density, seed, tolerance, max_sweeps, rng, junk_state):
-        algorithm = MODELS["relaxation"][name]
+           st.one_of(st.just("rng"), junk), st.booleans(), st.data())
+    def check(name, n, boundary, density, seed, tolerance, max_sweeps, rng, junk_state, data):
+        algorithm = drawn(data, "relaxation", name)
         r = np.random.default_rng(seed)
         radii = 1.0 + 0.2 * r.random(n)
         state, err = call("relaxation", generate_collective, radii, r, initial_density=density,
@@ -890,6 +891,9 @@ def test_relaxation_relax(examples):
             state = Junk(radii)
         generator = r if rng == "rng" else unwrap(rng)
         tol, sweeps = unwrap(tolerance), unwrap(max_sweeps)
+        if sweeps is None and algorithm is not MODELS["relaxation"][name]:
+            # Drawn parameters may ask for 3e7 rounds, or a contraction that never ends: a cap.
+            sweeps = max_sweeps = 50
         if sweeps is None and not (isinstance(tol, float) and tol >= 1e-6):
             # No cap with a tolerance below what rounding reaches: clarke-wiley never stopped
             # (fixed: test_clarke_wiley_stops_with_a_tolerance_below_rounding); the cap keeps
