@@ -801,7 +801,7 @@ def test_resistance_functions(examples):
                     beyond_nan = model.params.get("beyond_max_gap") == "nan" or (
                         asymptote and errors == "nan")
                     assert beyond_nan or not np.isnan(out[valid]).any()
-                    assert np.all(np.isnan(out[valid]) | (out[valid] > 0))
+                    assert np.all(np.isnan(out[valid]) | (out[valid] >= 0))
                     assert np.all(np.isnan(out[~valid]))
                 elif method == "error":
                     assert np.all(np.isnan(out[valid]) | (out[valid] >= 0))
@@ -1211,11 +1211,14 @@ def test_regression_thesis_asymptote_at_a_huge_size_ratio_is_the_wall_limit():
     lam = 1.7976931348623157e308
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        squeeze, shear = model.squeeze(1.0, lam), model.shear(1.0, lam)
-    # (6.21): X11A -> 2/((1 + lam) xi), a vanishing sphere-1 force; (6.23): the factor tends
-    # to 8/15 and ln(1/epsilon) to ln 4 - ln lam - ln xi.
+        squeeze = model.squeeze(1.0, lam)
+        # (6.23): the factor tends to 8/15 and ln(1/epsilon) to ln 4 - ln lam - ln xi, which
+        # is negative, so no resistance: refused, or NaN with errors="nan".
+        with pytest.raises(SolderpasteError, match="not a positive resistance"):
+            model.shear(1.0, lam)
+        assert np.isnan(model.shear(1.0, lam, errors="nan"))
+    # (6.21): X11A -> 2/((1 + lam) xi), a vanishing sphere-1 force.
     assert squeeze == pytest.approx(2.0 / lam, rel=1e-12)
-    assert shear == pytest.approx(8.0 / 15.0 * (math.log(4.0) - math.log(lam)), rel=1e-12)
 
 
 def test_regression_a_pair_at_rest_feels_no_force_even_when_mu_a_overflows():

@@ -441,14 +441,14 @@ class PairResistance(Model):
         return float(out) if scalar else out
 
     def _positive(self, which, value, xi, lam, errors):
-        """An asymptote's values, where each is a resistance (> 0). Far enough from contact a
-        truncated expansion turns zero or negative (``ln(1/epsilon)`` past ``epsilon = 1``, the
+        """An asymptote's values, where each is a resistance (>= 0). Far enough from contact a
+        truncated expansion turns negative (``ln(1/epsilon)`` past ``epsilon = 1``, the
         near-field series' logarithm): that is no resistance, so it is refused, or NaN with
         ``errors="nan"``, whatever ``max_gap`` and ``beyond_max_gap`` say."""
         import numpy as np
 
         value = np.array(value, dtype=float, copy=True).reshape(np.shape(xi))
-        bad = ~(value > 0.0)
+        bad = ~(value >= 0.0)  # (a 0 is a positive value's underflow: 2 lam^2 at lam = 1e-307)
         if bad.any():
             if errors == "raise":
                 first = np.flatnonzero(bad.ravel())[0]
