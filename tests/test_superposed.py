@@ -273,3 +273,18 @@ def test_kinks_away_from_zero_are_split_at_too(g0, ga, method):
     got = mean_stress(_Bilinear(), g0, ga, method=method, order=16)
     assert got.mean_stress == pytest.approx(float(exact), rel=1e-12)
     assert len(got.breakpoints) == len(points)
+
+
+@pytest.mark.parametrize("method", ["quad", "gauss-legendre"])
+@pytest.mark.parametrize("amplitude", [0.0, 10.0])
+def test_regression_a_mean_stress_beyond_the_floats_is_refused_by_name(method, amplitude):
+    # A power law of index 5e4 at 38/s: tau = inf over part of the period gave a mean of inf
+    # (or NaN) with an error estimate of NaN, which the superposed-shear study passed on.
+    curve = PowerLawCurve(consistency=1.0, power_law_index=5e4)
+    with pytest.raises(ParameterError, match=r"steady_rate = 38.0 1/s with rate_amplitude = "
+                                             r".* is not allowed; the shear stress over the "
+                                             r"period is beyond the largest float"):
+        mean_stress(curve, 38.0, amplitude, method=method)
+    # ... while one whose stress stays within the floats is computed.
+    assert math.isfinite(mean_stress(PowerLawCurve(power_law_index=50.0), 38.0, 10.0,
+                                     method=method).mean_stress)

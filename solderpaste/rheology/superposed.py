@@ -273,6 +273,7 @@ def mean_stress(curve, steady_rate, rate_amplitude, *, method: str = "quad",
     start = time.perf_counter()
     if ga == 0.0:
         value = float(curve.shear_stress(g0))
+        _representable(curve, value, 0.0, g0, ga)
         return SuperposedMean(value, 0.0, time.perf_counter() - start, 1, (0.0, math.pi))
     if g0 == 0.0:  # the stress is odd: the two halves of the period cancel exactly
         return SuperposedMean(0.0, 0.0, time.perf_counter() - start, 0, (0.0, math.pi))
@@ -305,8 +306,24 @@ def mean_stress(curve, steady_rate, rate_amplitude, *, method: str = "quad",
             total += fine_value
             error += abs(fine_value - coarse_value)
             evaluations += order + coarse
+    _representable(curve, total, error, g0, ga)
     return SuperposedMean(sign * total / math.pi, error / math.pi, time.perf_counter() - start,
                           evaluations, tuple(p.theta for p in points), converged)
+
+
+def _representable(curve: FlowCurve, total: float, error: float, g0: float, ga: float) -> None:
+    """Refuse a mean whose integrand (or sum) is beyond the floats: a stress of inf on part of
+    the period gives an integral of inf or NaN and an error estimate of NaN, not a result."""
+    if math.isfinite(total) and math.isfinite(error):
+        return
+    top = abs(g0) + ga
+    with np.errstate(over="ignore"):
+        at_top = float(curve.shear_stress(top))
+    raise ParameterError(
+        f"mean_stress of {curve._owner()}: steady_rate = {g0!r} 1/s with rate_amplitude = "
+        f"{ga!r} 1/s is not allowed; the shear stress over the period is beyond the largest "
+        f"float (tau({top:.6g}/s) = {at_top:.6g} Pa), so its mean cannot be computed. Use "
+        "smaller rates, or a curve whose stress stays within the floats there.")
 
 
 def work_precision(curve, steady_rate, rate_amplitude, *, orders=(2, 4, 8, 16, 32, 64),

@@ -272,7 +272,8 @@ _SUP = {o.name: o for o in (
            "mean over one period of tau(gamma_dot_0 + gamma_dot_a cos(omega t))"),
     Output("steady_stress", "Pa", "steady shear stress", "tau(gamma_dot_0)"),
     Output("stress_ratio", "1", "mean superposed over steady shear stress",
-           "below 1: the oscillation lowers the stress (Jomha, Figure 3.9); NaN at rate 0"),
+           "below 1: the oscillation lowers the stress (Jomha, Figure 3.9); NaN where the "
+           "steady stress is 0 (at rate 0, or for a curve of no stress there)"),
     Output("mean_viscosity", "Pa s", "mean superposed viscosity",
            "mean superposed stress over the steady shear rate (thesis 3.2.2)"),
     Output("steady_viscosity", "Pa s", "steady apparent viscosity", "tau(gamma_dot_0)/gamma_dot_0"),
