@@ -156,9 +156,11 @@ class LubricationAccuracy(Study):
     sweepable = frozenset({"gap", "size_ratio"})
     outputs = (
         Output("squeeze_relative_error", "1", "relative error of X11A",
-               "asymptote over exact jeffrey-onishi X11A, minus one"),
+               "asymptote over exact jeffrey-onishi X11A, minus one; NaN where the asymptote "
+               "is no longer positive (far beyond its declared range: no resistance)"),
         Output("shear_relative_error", "1", "relative error of Y11A",
-               "asymptote over exact jeffrey-onishi Y11A, minus one"),
+               "asymptote over exact jeffrey-onishi Y11A, minus one; NaN where the asymptote "
+               "is no longer positive (far beyond its declared range: no resistance)"),
         Output("squeeze_resistance", "1", "squeeze resistance X11A of the model"),
         Output("shear_resistance", "1", "shear resistance Y11A of the model"),
         Output("exact_squeeze_resistance", "1", "exact squeeze resistance X11A",
