@@ -27,7 +27,8 @@ _QUANTILES = (0.001, 0.01, 0.1, 0.25, 0.5, 0.75, 0.9, 0.99, 0.999)
 
 _OUTPUTS = (
     Output("probability_density", "1/m", "probability density of the radius",
-           "number- or volume-weighted density of the particle radius"),
+           "number- or volume-weighted density of the particle radius; inf at an atom (a "
+           "powder of one size, or a degenerate distribution: a Dirac delta)"),
     Output("cumulative_probability", "1", "cumulative probability of the radius",
            "fraction (of the particles or of their volume) with radius at most r"),
     Output("quantile_radius", "m", "radius quantile",
