@@ -233,7 +233,9 @@ def _parameter(spec):
     """Values of one float parameter: its lower bound, and from 1e-6 to 1e6 times its default."""
     low = spec.low if spec.low_inclusive else math.nextafter(spec.low, math.inf)
     scaled = st.floats(-6.0, 6.0).map(lambda e: max(spec.default * 10.0 ** e, low))
-    return st.one_of(st.just(low), scaled, st.floats(low, spec.default * 1e6))
+    # (1 and 2: the exponents where a curve takes a special branch -- n = 1, a = 2 ...)
+    return st.one_of(st.just(low), st.sampled_from([1.0, 2.0]), scaled,
+                     st.floats(low, spec.default * 1e6))
 
 
 _RATES = st.one_of(st.floats(-323.0, 308.0).map(lambda e: 10.0 ** e),
@@ -327,3 +329,13 @@ def test_regression_cross_where_lambda_rate_leaves_the_floats():
         for stress in (False, True):
             got = (curve.shear_stress if stress else curve.viscosity)(rate)
             assert flow_reference.agrees(got, flow_reference.exact(curve, rate, stress)), got
+
+
+@pytest.mark.parametrize("curve", [
+    CarreauCurve(zero_shear_viscosity=1.0, infinite_shear_viscosity=10.0, power_law_index=1.0),
+    CarreauCurve(zero_shear_viscosity=1.0, infinite_shear_viscosity=10.0, time_constant=0.0)])
+def test_regression_a_shear_thickening_carreau_of_factor_one_is_its_eta_0(curve):
+    # ln f = 0 exactly (n = 1, or lambda = 0): 1 - f = 0 took the tiny-(1 - f) branch, whose
+    # ln(1 - n) raised a math domain error at n = 1 (found reviewing the change).
+    assert curve.viscosity([0.0, 1.0, 1e300]).tolist() == [1.0, 1.0, 1.0]
+    assert curve.shear_stress(2.0) == 2.0

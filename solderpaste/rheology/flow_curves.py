@@ -330,8 +330,9 @@ class CrossCurve(FlowCurve):
         \\qquad \\tau = \\eta \\dot\\gamma
 
     Accurate at both ends: the fractions ``1/(1 + x^m)`` and ``x^m/(1 + x^m)``
-    (``x = lambda gamma_dot``) come from ``log x`` (``numpy.logaddexp``), so ``x^m`` never
-    overflows, and the viscosity is summed up from the lower plateau (positive terms only),
+    (``x = lambda gamma_dot``) are taken directly, and from ``log x`` (``numpy.logaddexp``)
+    where ``x`` or ``x^m`` would leave the floats, and the viscosity is summed up from the
+    lower plateau (positive terms only),
     so a shear-thickening curve (``eta_0 < eta_inf``) loses no digits near ``eta_0`` either.
 
     Parameters
@@ -485,11 +486,12 @@ class CarreauCurve(FlowCurve):
             log_rest = np.log(rest)
             # 1 - f below the normal floats: ln(1 - f) = ln(-ln f) = ln(1 - n) + ln(z) - ln(a),
             # with z = ln(1 + x^a) = x^a there.
-            fine = _normal(rest) & (rest > 0.0)
-            if not fine.all():
+            # (Where ln f is exactly 0 -- lambda rate = 0, or n = 1 -- so is 1 - f.)
+            tiny = ~(_normal(rest) & (rest > 0.0)) & (log_f != 0.0)
+            if tiny.any():
                 a = self.yasuda_exponent
-                log_z = a * _log_product(self.time_constant, rate[~fine])[1]
-                log_rest[~fine] = math.log1p(-self.power_law_index) + log_z - math.log(a)
+                log_z = a * _log_product(self.time_constant, rate[tiny])[1]
+                log_rest[tiny] = math.log1p(-self.power_law_index) + log_z - math.log(a)
             return _between(eta_0, eta_inf, rest, log_rest, times)
 
     def _shear_stress(self, rate):
