@@ -197,25 +197,30 @@ class SinusoidalVibration(MotionLaw):
         return phase
 
     # Without a vibration (A = 0 or f = 0) the vibration terms are exactly 0 at any time: the
-    # phase, which may overflow far from t = 0, is not needed there.
+    # phase, which may overflow far from t = 0, is not needed there. (Tested on A and f
+    # themselves: A omega may underflow to 0 where A sin(omega t) does not.)
+    @property
+    def _vibrates(self) -> bool:
+        return self.amplitude > 0.0 and self.frequency > 0.0
+
     def _displacement(self, t):
         import numpy as np
 
-        if self.vibration_speed == 0.0:
+        if not self._vibrates:
             return self.speed * t
         return self.speed * t + self.amplitude * np.sin(self._phase(t))
 
     def _velocity(self, t):
         import numpy as np
 
-        if self.vibration_speed == 0.0:
+        if not self._vibrates:
             return np.full_like(t, self.speed)
         return self.speed + self.vibration_speed * np.cos(self._phase(t))
 
     def _acceleration(self, t):
         import numpy as np
 
-        if self.vibration_speed == 0.0:
+        if not self._vibrates:
             return np.zeros_like(t)
         return -self.acceleration_modulus * np.sin(self._phase(t))
 
