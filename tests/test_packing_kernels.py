@@ -109,10 +109,12 @@ def sweeps_match_the_plain_reading(grid, x, radii, box, periodic, rng, sweeps):
 @pytest.mark.parametrize("skin", [0.0, 0.1])
 def test_sweeps_equal_the_plain_reading_bit_for_bit(periodic, skin, ahead, monkeypatch):
     # ahead: the random-order sweep asks for the data of the particles a few places on (from
-    # 50 000 particles; forced here at 120): a hint to the caches that changes nothing.
-    # With lists (skin > 0) the sums run without branches, in vector loops (_list_sums).
+    # 50 000 particles with lists, 150 000 searching the cells; forced here at 120): a hint
+    # to the caches that changes nothing. With lists (skin > 0) the sums run without
+    # branches, in vector loops (_list_sums).
     if ahead:
         monkeypatch.setattr(CellGrid, "PREFETCH_MIN_N", 0)
+        monkeypatch.setattr(CellGrid, "CELL_PREFETCH_MIN_N", 0)
     rng = np.random.default_rng(8)
     centres, radii, box = random_state(rng, 120, spread=0.25, periodic=periodic, density=0.75)
     grid = CellGrid(centres, radii, box, periodic=periodic, skin=skin)

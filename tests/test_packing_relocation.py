@@ -63,7 +63,8 @@ def test_the_readings_agree_when_the_sweeps_run_in_the_memory_friendly_order(bou
     # (from 50 000 particles a walk through space in one thread, from 150 000 in two sharing
     # the box); from 5000 to 150 000 two threads share the box, each half in the sweep order;
     # 'grow' screens the particles first (8000 and up), and from 50 000 on the sweeps in a
-    # random order ask for the data a few places on. Forced here at 200, the packing is the
+    # random order ask for the data a few places on (from 150 000 those that search the
+    # cells). Forced here at 200, the packing is the
     # plain reading's, whichever thread ran which particle when.
     planned = []
     noticed = []
@@ -71,6 +72,7 @@ def test_the_readings_agree_when_the_sweeps_run_in_the_memory_friendly_order(bou
     ranked = plan.startswith("sweep order")
     if plan.endswith("asking ahead"):
         monkeypatch.setattr(CellGrid, "PREFETCH_MIN_N", 0)
+        monkeypatch.setattr(CellGrid, "CELL_PREFETCH_MIN_N", 0)
 
     def counting(self, *args):
         if ranked and self.lists and self._noted >= 0:

@@ -821,6 +821,58 @@ def _ask_ahead(t, end, seq, pos, lists, a, b, c):
 
 
 @njit(cache=True, inline="always")
+def _ask_cells(f, pos, rad, ids, grid, periodic, deep):
+    """The cells slot ``f`` will search (those of :func:`_gather_body`): ask for their counts
+    and member rows, or (``deep``, a few places later, when those are in) for the centre,
+    radius and id of each of their members, which the search reads (:func:`_collect_body`).
+    Asking for the first member's centre only (the slots follow the cells after a rebuild,
+    but particles leave their cells in the dense start) gained half as much."""
+    lvl_rmax, lvl_inv, lvl_n, lvl_off, members, counts = grid[0], grid[1], grid[2], grid[3], \
+        grid[4], grid[5]
+    x = pos[f, 0]
+    y = pos[f, 1]
+    z = pos[f, 2]
+    r = rad[f]
+    for k in range(lvl_rmax.shape[0]):
+        a = r + lvl_rmax[k]
+        m0, m1, m2 = lvl_n[k, 0], lvl_n[k, 1], lvl_n[k, 2]
+        lo0, hi0 = _range(x, a, lvl_inv[k, 0], m0, periodic)
+        lo1, hi1 = _range(y, a, lvl_inv[k, 1], m1, periodic)
+        lo2, hi2 = _range(z, a, lvl_inv[k, 2], m2, periodic)
+        base = lvl_off[k]
+        for c2 in range(lo2, hi2 + 1):
+            i2 = c2 % m2
+            for c1 in range(lo1, hi1 + 1):
+                row = base + m0 * ((c1 % m1) + m1 * i2)
+                for c0 in range(lo0, hi0 + 1):
+                    cell = row + c0 % m0
+                    if deep:
+                        for q in range(counts[cell]):
+                            c = members[cell, q]
+                            _prefetch(pos, c)
+                            _prefetch(rad, c)
+                            _prefetch(ids, c)
+                    else:
+                        _prefetch(counts, cell)
+                        _prefetch(members, cell)
+
+
+@njit(cache=True, inline="always")
+def _ask_ahead_cells(t, end, seq, pos, rad, ids, grid, periodic):
+    """:func:`_ask_ahead` for a sweep that searches the cells (no lists: the dense start):
+    the centre and radius of the particle :data:`PREFETCH_FAR` places on, then the cells it
+    will search, then their members' centres."""
+    if t + PREFETCH_FAR < end:
+        f = seq[t + PREFETCH_FAR]
+        _prefetch(pos, f)
+        _prefetch(rad, f)
+    if t + PREFETCH_MID < end:
+        _ask_cells(seq[t + PREFETCH_MID], pos, rad, ids, grid, periodic, False)
+    if t + PREFETCH_NEAR < end:
+        _ask_cells(seq[t + PREFETCH_NEAR], pos, rad, ids, grid, periodic, True)
+
+
+@njit(cache=True, inline="always")
 def _keep(stats, a, b, c, d, e):
     """``stats[0:5] = a, b, c, d, e``: a sweep's counts, kept for the next call."""
     stats[0] = a
@@ -871,10 +923,13 @@ def _sweep_body(start, order_slots, parts, grid, box, periodic, bufs, stats, hal
     longest = stats[4]
     status = OK
     stop = n
+    ahead_cells = ahead and not use_lists
     ahead = use_lists and ahead
     for t in range(start, n):
         if ahead:
             _ask_ahead(t, n, order_slots, pos, lists, cell_of, level_of, mode)
+        elif ahead_cells:
+            _ask_ahead_cells(t, n, order_slots, pos, rad, ids, grid, periodic)
         s = order_slots[t]
         x = pos[s, 0]
         y = pos[s, 1]
@@ -2069,6 +2124,12 @@ class CellGrid:
     #: on (:data:`PREFETCH_FAR` ...) from this many particles on; below, the data are in the
     #: caches (at 2x10^4 it made no difference; at 10^5 such a sweep took 0.8 of its time).
     PREFETCH_MIN_N = 50_000
+    #: A sweep that searches the cells (the dense start, before lists) asks for the cells and
+    #: the data of their members a few particles on from this many particles on
+    #: (:func:`_ask_ahead_cells`): such a sweep took 0.52 of its time at 10^6 and 0.53 at
+    #: 3x10^5, about the same at 5x10^4 and 10^5 (0.96-1.0, within the noise), and 1.15 at
+    #: 2x10^4, whose data are in the caches (identical packings).
+    CELL_PREFETCH_MIN_N = 150_000
 
     def __init__(self, centres, radii, box, *, periodic: bool,
                  max_levels: int = MAX_LEVELS, skin: float = 0.1) -> None:
@@ -2250,10 +2311,10 @@ class CellGrid:
         self._noted = -1  # and it notes no drifts
         t = 0
         while t < n:
+            ahead = n >= (self.PREFETCH_MIN_N if self.lists else self.CELL_PREFETCH_MIN_N)
             t, status = _sweep(t, order_slots, self._parts, self._grid, self.box,
                                self.periodic, self._bufs, stats, self.half_skin, self.lists,
-                               self._lists, self._mark_extra, n >= self.PREFETCH_MIN_N,
-                               self._scratch[0])
+                               self._lists, self._mark_extra, ahead, self._scratch[0])
             if status == OVERFLOW:
                 lists = self.lists
                 self.rebuild()
