@@ -797,7 +797,7 @@ def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, bo
 
 
 @njit(cache=True, inline="always")
-def _ask_ahead(t, end, seq, pos, lists, a, b, c):
+def _ask_ahead(t, end, seq, pos, rad, lists, a, b, c):
     """A sweep through the slots ``seq`` in a random order jumps through memory: ask for the
     data of the particles a few places on from ``t`` (up to ``end``), in three steps (each
     one's place in the lists and its own rows of ``a``, ``b``, ``c``; the list; the centres
@@ -818,6 +818,7 @@ def _ask_ahead(t, end, seq, pos, lists, a, b, c):
         f = seq[t + PREFETCH_NEAR]
         for q in range(nbr_start[f], nbr_start[f] + nbr_len[f]):
             _prefetch(pos, nbr[q])
+            _prefetch(rad, nbr[q])
 
 
 @njit(cache=True, inline="always")
@@ -927,7 +928,7 @@ def _sweep_body(start, order_slots, parts, grid, box, periodic, bufs, stats, hal
     ahead = use_lists and ahead
     for t in range(start, n):
         if ahead:
-            _ask_ahead(t, n, order_slots, pos, lists, cell_of, level_of, mode)
+            _ask_ahead(t, n, order_slots, pos, rad, lists, cell_of, level_of, mode)
         elif ahead_cells:
             _ask_ahead_cells(t, n, order_slots, pos, rad, ids, grid, periodic)
         s = order_slots[t]
@@ -1399,7 +1400,7 @@ def _sweep_part_body(base, lo, hi, parts, grid, box, periodic, stats, half_skin,
     stop = hi
     for t in range(lo, hi):
         if ahead:  # each half in the sweep order (_rank_parts)
-            _ask_ahead(t, hi, plan, pos, lists, rank, cross, backup)
+            _ask_ahead(t, hi, plan, pos, rad, lists, rank, cross, backup)
         s = plan[t]
         rs = rank[s]
         if cross[s]:
