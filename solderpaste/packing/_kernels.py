@@ -324,17 +324,28 @@ def _range(x, reach, inverse_width, m, periodic):
 
 
 @njit(cache=True, inline="always")
+def _search_block(k, x, y, z, reach, grid, periodic):
+    """The block of level ``k``'s cells that a search within ``reach + r_j`` of ``(x, y, z)``
+    looks in: the index ranges along each axis, the level's cell counts and its first cell.
+    Shared by the search (:func:`_gather_body`) and the prefetch of the cells it will read
+    (:func:`_ask_cells`), which must walk the same cells."""
+    lvl_rmax, lvl_inv, lvl_n, lvl_off = grid[0], grid[1], grid[2], grid[3]
+    a = reach + lvl_rmax[k]
+    m0, m1, m2 = lvl_n[k, 0], lvl_n[k, 1], lvl_n[k, 2]
+    lo0, hi0 = _range(x, a, lvl_inv[k, 0], m0, periodic)
+    lo1, hi1 = _range(y, a, lvl_inv[k, 1], m1, periodic)
+    lo2, hi2 = _range(z, a, lvl_inv[k, 2], m2, periodic)
+    return lo0, hi0, lo1, hi1, lo2, hi2, m0, m1, m2, lvl_off[k]
+
+
+@njit(cache=True, inline="always")
 def _gather_body(x, y, z, reach, grid, periodic, cand):
     """Slots of every particle ``j`` that may lie within ``reach + r_j`` of ``(x, y, z)``."""
-    lvl_rmax, lvl_inv, lvl_n, lvl_off, members, counts, cell_of, level_of = grid
+    lvl_rmax, members, counts = grid[0], grid[4], grid[5]
     nc = 0
     for k in range(lvl_rmax.shape[0]):
-        a = reach + lvl_rmax[k]
-        m0, m1, m2 = lvl_n[k, 0], lvl_n[k, 1], lvl_n[k, 2]
-        lo0, hi0 = _range(x, a, lvl_inv[k, 0], m0, periodic)
-        lo1, hi1 = _range(y, a, lvl_inv[k, 1], m1, periodic)
-        lo2, hi2 = _range(z, a, lvl_inv[k, 2], m2, periodic)
-        base = lvl_off[k]
+        lo0, hi0, lo1, hi1, lo2, hi2, m0, m1, m2, base = _search_block(k, x, y, z, reach,
+                                                                       grid, periodic)
         for c2 in range(lo2, hi2 + 1):
             i2 = c2 % m2
             for c1 in range(lo1, hi1 + 1):
@@ -828,19 +839,14 @@ def _ask_cells(f, pos, rad, ids, grid, periodic, deep):
     radius and id of each of their members, which the search reads (:func:`_collect_body`).
     Asking for the first member's centre only (the slots follow the cells after a rebuild,
     but particles leave their cells in the dense start) gained half as much."""
-    lvl_rmax, lvl_inv, lvl_n, lvl_off, members, counts = grid[0], grid[1], grid[2], grid[3], \
-        grid[4], grid[5]
+    lvl_rmax, members, counts = grid[0], grid[4], grid[5]
     x = pos[f, 0]
     y = pos[f, 1]
     z = pos[f, 2]
     r = rad[f]
     for k in range(lvl_rmax.shape[0]):
-        a = r + lvl_rmax[k]
-        m0, m1, m2 = lvl_n[k, 0], lvl_n[k, 1], lvl_n[k, 2]
-        lo0, hi0 = _range(x, a, lvl_inv[k, 0], m0, periodic)
-        lo1, hi1 = _range(y, a, lvl_inv[k, 1], m1, periodic)
-        lo2, hi2 = _range(z, a, lvl_inv[k, 2], m2, periodic)
-        base = lvl_off[k]
+        lo0, hi0, lo1, hi1, lo2, hi2, m0, m1, m2, base = _search_block(k, x, y, z, r, grid,
+                                                                       periodic)
         for c2 in range(lo2, hi2 + 1):
             i2 = c2 % m2
             for c1 in range(lo1, hi1 + 1):
