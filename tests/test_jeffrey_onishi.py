@@ -58,6 +58,15 @@ def test_vectorised_recurrence_equals_the_exact_rational_one(function):
         np.testing.assert_allclose(2.0**k * table[k, :k + 1], exact, rtol=1e-13, atol=0)
 
 
+@pytest.mark.parametrize("function", jo.FUNCTIONS)
+def test_a_longer_table_starts_with_the_shorter_one_bit_for_bit(function):
+    # coefficient_table serves a shorter request from a longer table it has kept, so a row must
+    # not depend on how far the table goes, or results would depend on what ran before.
+    short, long = jo._recurrence(function, 40), jo._recurrence(function, 203)
+    assert np.array_equal(short, long[:41, :41])
+    assert np.array_equal(jo.coefficient_table(function, 9), long[:10, :10])
+
+
 def test_first_coefficients_are_jeffrey_and_onishis():
     # JO (3.15) and (4.12): f0 = 1, f1 = 3 lam, f2 = 9 lam for X; f1 = 3/2 lam, f2 = 9/4 lam for Y
     assert [str(a) for a in jo.exact_coefficients("X11A", 2)] == ["0", "9", "0"]

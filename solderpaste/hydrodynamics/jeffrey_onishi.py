@@ -28,7 +28,7 @@ near-contact form ``g1/xi + g2 ln(1/xi) + A11X + g3 xi ln(1/xi)`` with the const
 ``A11X = 1 - g1/4 - g3 + sum d`` computed from the series, as Jeffrey & Onishi do, not typed in.
 
 The numbers ``P`` are computed once per process in float64 by a vectorised reading of the
-recurrence (:func:`coefficient_table`, 0.6 s for 160 terms, 3 s for 240) and checked in the
+recurrence (:func:`coefficient_table`, 0.1 s for 160 terms, 2 s for 400) and checked in the
 tests against the same recurrence in exact rational arithmetic
 (:func:`exact_coefficients`). Every evaluation checks its own convergence: the estimate
 (:func:`resistance`) is the largest change of the remainder over the last 3/8 of the terms.
@@ -173,39 +173,11 @@ def exact_coefficients(function: str, k: int) -> list[Fraction]:
 
 
 # -- the recurrence, vectorised ---------------------------------------------------------------
-def _ragged(lengths):
-    """``concatenate([arange(n) for n in lengths])`` without the Python loop."""
-    import numpy as np
-
-    starts = np.cumsum(lengths) - lengths
-    return np.arange(int(lengths.sum())) - np.repeat(starts, lengths)
-
-
-def _recurrence(function: str, terms: int):
-    """``P[k, q] = P_{1, k-q, q}`` for ``k <= terms``, in float64.
-
-    The states ``(n, p, q)`` are computed in order of ``t = n + p + q``: each depends only on
-    states of total ``t - 2n + 1``. A state with ``p' = p - n + 1 < 0`` vanishes, so states
-    are stored by ``(n, p', q)``; the values a state needs sit in rows ``U[(q', m), s]`` with
-    ``m = p' + 2s - 1``, so each state's sum over ``s`` is one contiguous dot product and all
-    states of one total are done in a few vectorised passes.
-    """
+def _recurrence_coefficients(is_x: bool, width: int) -> list:
+    """The recurrence's coefficients as ``(n, s)`` arrays, ``0 <= n, s < width``."""
     import numpy as np
     from scipy.special import comb as binomial
 
-    is_x = function == "X11A"
-    top = terms + 2                     # state totals run to terms + 1
-    width = top // 2 + 2                # n and s run to (t + 1) // 2
-
-    def row(a, b):                      # packed (a, b), a + b <= top
-        total = a + b
-        return total * (total + 1) // 2 + b
-
-    rows = row(0, top) + 2
-    zero = rows - 1                     # an always-zero row stands in for negative indices
-    UP = np.zeros((rows, width))
-    UV = np.zeros((rows, width))
-    UQ = None if is_x else np.zeros((rows, width))
     n = np.arange(width, dtype=float)[:, None]
     s = np.arange(width, dtype=float)[None, :]
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -231,39 +203,80 @@ def _recurrence(function: str, terms: int):
         a[~np.isfinite(a)] = 0.0
         a[0, :] = 0.0
         a[:, 0] = 0.0
+    return coefficients
 
-    def at(a, b):
-        ok = (a >= 0) & (b >= 0)
-        return np.where(ok, row(np.maximum(a, 0), np.maximum(b, 0)), zero)
 
-    def dot(coefficient, table, index, w):
-        return np.einsum("is,is->i", coefficient[n_st, :w], table[index, :w])
+def _recurrence(function: str, terms: int):
+    """``P[k, q] = P_{1, k-q, q}`` for ``k <= terms``, in float64.
 
-    UP[row(0, 1), 1] = UV[row(0, 1), 1] = 1.0          # P_{1,0,0} = V_{1,0,0} = 1
-    for t in range(2, terms + 2):
-        first = np.arange(1, (t + 1) // 2 + 1)
-        length = t + 1 - 2 * first                       # p' + q of the states with this n
-        first, length = first[length >= 1], length[length >= 1]
-        n_st = np.repeat(first, length)
-        q_st = _ragged(length) + 1
-        p_st = np.repeat(length, length) - q_st          # p'
-        w = (t + 1) // 2 + 1
-        lower = at(p_st - 2, q_st)
-        Pv = (dot(A1, UP, at(p_st, q_st), w) + dot(A2, UP, lower, w)
-              + dot(A3, UV, at(p_st, q_st - 2), w))
-        if not is_x:
-            Pv += dot(A4, UQ, at(p_st, q_st - 1), w)
-            Qv = dot(Q1, UQ, at(p_st - 1, q_st - 1), w) + dot(Q2, UP, at(p_st - 1, q_st), w)
-        Vv = Pv + dot(B, UP, lower, w)
-        dest = row(q_st, p_st + 2 * n_st - 1)
-        UP[dest, n_st] = Pv
-        UV[dest, n_st] = Vv
-        if not is_x:
-            UQ[dest, n_st] = Qv
+    A state ``(n, p, q)`` is stored by ``(n, p', q)`` with ``p' = p - n + 1`` (a state with
+    ``p' < 0`` vanishes), in row ``(q, m)``, ``m = p' + 2n - 1``, column ``n`` of ``U``. A
+    row's states all have the same total ``t = n + p + q = q + m``, and the rows of one total
+    are contiguous: block ``t``. A state of total ``t`` sums over ``s`` the row ``(p', q)`` of
+    block ``L = t + 1 - 2n`` (and rows of blocks ``L - 1``, ``L - 2``) against row ``n`` of a
+    coefficient array. So, once block ``L`` is complete, one matrix product per term gives
+    every state that reads it, for every ``n`` at once: the states ``(n, L - q, q)``,
+    ``q = 1..L``, of the totals ``L + 2n - 1``. The columns beyond a block's largest ``n``
+    are zero, so the sums may run over the full width.
+    """
+    import numpy as np
+
+    is_x = function == "X11A"
+    top = terms + 2                     # state totals run to terms + 1
+    width = top // 2 + 2                # n and s run to (t + 1) // 2
+
+    def start(total):                   # the first row of block `total`: rows (total - b, b)
+        return total * (total + 1) // 2
+
+    rows = start(top + 1)
+    UP = np.zeros((rows, width))
+    UV = np.zeros((rows, width))
+    UQ = None if is_x else np.zeros((rows, width))
+    UP[start(1) + 1, 1] = UV[start(1) + 1, 1] = 1.0          # P_{1,0,0} = V_{1,0,0} = 1
+    # Every product has the shape it has for MAX_TERMS, so that a row of the table does not
+    # depend on how far the table goes (the cache serves shorter requests from a longer one):
+    # all n a block serves up to MAX_TERMS, and the sums over s to the block's own largest n.
+    coefficients = _recurrence_coefficients(is_x, (MAX_TERMS + 2) // 2 + 2)
+
+    for L in range(1, terms + 1):
+        n = np.arange(1, (MAX_TERMS + 2 - L) // 2 + 1)       # t = L + 2n - 1 <= MAX_TERMS + 1
+        s = min(L // 2 + 2, width)                           # blocks <= L: n <= max(1, L // 2)
+        q = np.arange(1, L + 1)
+
+        def rows_of(U, total, q_first, q_last, shift):
+            """Line ``q - 1`` holds row ``b = q - shift`` of block ``total`` for
+            ``q_first <= q <= q_last``, and zeros for the other ``q`` in ``1..L``."""
+            out = np.zeros((L, s))
+            if total >= 0 and q_last >= q_first:
+                first = start(total) + q_first - shift
+                out[q_first - 1:q_last] = U[first:first + q_last - q_first + 1, :s]
+            return out
+
+        def times(a):
+            return a[n, :s].T
+
+        same = rows_of(UP, L, 1, L, 0)                        # (p', q)
+        lower = rows_of(UP, L - 2, 1, L - 2, 0)               # (p' - 2, q)
+        Pv = same @ times(coefficients[0]) + lower @ times(coefficients[1]) \
+            + rows_of(UV, L - 2, 2, L, 2) @ times(coefficients[2])    # (p', q - 2)
+        if is_x:
+            B = coefficients[3]
+        else:
+            A4, B, Q1, Q2 = coefficients[3:]
+            Pv += rows_of(UQ, L - 1, 1, L, 1) @ times(A4)                   # (p', q - 1)
+            Qv = rows_of(UQ, L - 2, 1, L - 1, 1) @ times(Q1) \
+                + rows_of(UP, L - 1, 1, L - 1, 0) @ times(Q2)               # (p'-1, q-1), (p'-1, q)
+        Vv = Pv + lower @ times(B)                                            # (L, n)
+        for j, nj in enumerate(n[L + 2 * n - 1 <= top - 1]):
+            dest = start(L + 2 * nj - 1) + L - q + 2 * nj - 1                # row (q, p' + 2n - 1)
+            UP[dest, nj] = Pv[:, j]
+            UV[dest, nj] = Vv[:, j]
+            if not is_x:
+                UQ[dest, nj] = Qv[:, j]
     table = np.zeros((terms + 1, terms + 1))
     for k in range(terms + 1):
         q = np.arange(k + 1)
-        table[k, :k + 1] = UP[row(q, k - q + 1), 1]
+        table[k, :k + 1] = UP[start(k + 1) + k - q + 1, 1]   # row (q, k - q + 1), n = 1
     return table
 
 
