@@ -54,8 +54,11 @@ particle about to leave its list budget, which could make its list miss a neighb
 the sweep give up, put the centres back and run in the random order.
 
 From :attr:`CellGrid.THREAD_MIN_N` particles on, where two processors are free
-(:func:`sweep_threads`, ``SOLDERPASTE_THREADS``), the plan has two parts, the two halves of
-the box across its longest side, and two threads run them at once. A particle with a
+(:func:`sweep_threads`, ``SOLDERPASTE_THREADS``), the plan may have two parts, the two halves
+of the box across its longest side, and two threads run them at once. Whether a block of
+sweeps does is measured, not assumed (:class:`~solderpaste.packing._threads.ThreadChoice`):
+on some machines the second thread does not pay, and the blocks then run in one;
+``SOLDERPASTE_THREADS`` = 1 or 2 fixes the count. A particle with a
 predecessor in the other half waits until that one is done (a flag per particle, written with
 release and read with acquire ordering). The second thread is kept from sweep to sweep
 (:class:`_SweepServer`): it waits for its next part spinning in a kernel that holds no GIL,
@@ -2179,6 +2182,8 @@ class CellGrid:
         self._n0 = n  # the particles of its first part
         self._epoch = 0  # planned sweeps run (the marks of the particles done)
         self._executor = None  # the second thread of a list build
+        self._choice = None  # the thread count of each block, by measurement (ThreadChoice)
+        self._choice_order = None  # the sweep order of the current block
         self._halves = None  # a planned sweep's counts, per part
         self._bufs2 = None  # that thread's scratch, where it makes lists
         self._part = np.empty(n)  # per particle, by id (measure)
@@ -2296,6 +2301,18 @@ class CellGrid:
 
         A new order is a new array: while the same array comes back (the sweeps of a block),
         the grid reuses what it derived from it (the order in slots, the plan)."""
+        if order_ids is not self._choice_order:  # a new block: its thread count
+            self._choice_order = order_ids
+            if self._choice is not None:
+                self._choice.next_block()
+        if self.lists and self._choice is not None:
+            start = time.perf_counter()
+            result = self._sweep_once(order_ids)
+            self._choice.record(time.perf_counter() - start)
+            return result
+        return self._sweep_once(order_ids)
+
+    def _sweep_once(self, order_ids) -> tuple[float, float, int]:
         n = self.n_particles
         if self.half_skin > 0.0:
             if self.lists and self.marked > self.LIST_MARKED_LIMIT * n:
@@ -2347,15 +2364,23 @@ class CellGrid:
 
     @property
     def threads(self) -> int:
-        """Threads a planned sweep of this grid uses: 2 from :attr:`THREAD_MIN_N` particles
-        on where :func:`sweep_threads` allows two and the packing runs in the main thread,
-        else 1 (a packing run in a thread of its own, as a dask worker runs it, is one of
-        several already)."""
+        """Threads a planned sweep of this grid uses: 1 below :attr:`THREAD_MIN_N` particles,
+        where :func:`sweep_threads` allows one, or where the packing runs in a thread of its
+        own (as a dask worker runs it: one of several already); else 2 where
+        ``SOLDERPASTE_THREADS`` says so, and otherwise the count that was faster in the last
+        blocks of sweeps (:class:`~solderpaste.packing._threads.ThreadChoice`)."""
         if self.n_particles < self.THREAD_MIN_N:
             return 1
         if threading.current_thread() is not threading.main_thread():
             return 1
-        return min(2, sweep_threads())
+        allowed = min(2, sweep_threads())
+        if allowed < 2 or os.environ.get("SOLDERPASTE_THREADS", "").strip():
+            return allowed
+        if self._choice is None:
+            from solderpaste.packing._threads import ThreadChoice
+
+            self._choice = ThreadChoice(allowed)
+        return self._choice.threads
 
     def _may_schedule(self, order_ids, order_slots) -> bool:
         """Whether the next sweep may run in parts (:func:`_sweep_part`: lists in use, every
