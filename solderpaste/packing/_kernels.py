@@ -2131,9 +2131,11 @@ class CellGrid:
     #: 'grow' marks the particles it can act on first from this many particles on.
     GROW_SCREEN_MIN_N = 8000
     #: A sweep in the random order with lists asks for the data of the particles a few places
-    #: on (:data:`PREFETCH_FAR` ...) from this many particles on; below, the data are in the
-    #: caches (at 2x10^4 it made no difference; at 10^5 such a sweep took 0.8 of its time).
-    PREFETCH_MIN_N = 50_000
+    #: on (:data:`PREFETCH_FAR` ...) from this many particles on, where they outgrow a core's
+    #: own caches (1-2 MiB): such a sweep took 0.8 of its time at 10^5; at 2x10^4 it made no
+    #: difference on a machine whose shared cache held the data, and took 0.71 of the time
+    #: (0.91 at 10^4, 0.99 at 3000) on one where a random read of 4 MiB took 123 ns.
+    PREFETCH_MIN_N = 5_000
     #: A sweep that searches the cells (the dense start, before lists) asks for the cells and
     #: the data of their members a few particles on from this many particles on
     #: (:func:`_ask_ahead_cells`): such a sweep took 0.52 of its time at 10^6 and 0.53 at
