@@ -7,7 +7,7 @@ Run on demand (not a test)::
     python benchmarks/bench_packing.py scaling      # cost per sweep against N, 10^4 ... 10^6
     python benchmarks/bench_packing.py whole        # whole relaxations against N, to 10^6
     python benchmarks/bench_packing.py reference    # speed-up against the O(N^2) reading
-    python benchmarks/bench_packing.py threads      # one thread against two, 2x10^4 and 10^5
+    python benchmarks/bench_packing.py threads      # one thread, two, chosen: 3000 to 10^5
     python benchmarks/bench_packing.py wide         # log-normal, sigma(ln r) = 1
     python benchmarks/bench_packing.py reproduce    # the thesis' values, >= 10 seeds
     python benchmarks/bench_packing.py all
@@ -191,8 +191,8 @@ def whole(args) -> None:
 
 
 def threads(args) -> None:
-    print("== threads: the planned sweeps in one thread and in two (SOLDERPASTE_THREADS), "
-          "wall time, same run ==")
+    print("== threads: the sweeps in one thread, in two (SOLDERPASTE_THREADS = 1, 2) and in "
+          "the count each block chooses (unset), wall time, alternating in one run ==")
     import os
 
     from solderpaste.packing._kernels import sweep_threads
@@ -202,20 +202,28 @@ def threads(args) -> None:
     if sweep_threads() < 2:
         print("this process may run on one processor only: nothing to compare")
         return
+    ways = ("1", "2", "chosen")
     try:
-        for n in (20_000, 100_000):
+        for n in (3000, 20_000, 100_000):
             if n > args.max_n:
                 continue
-            times, centres = {}, {}
-            for threads in (1, 2, 1, 2) if n <= 20_000 else (1, 2):
-                os.environ["SOLDERPASTE_THREADS"] = str(threads)
-                elapsed, final, hist = relax_equal(n, 0)
-                times.setdefault(threads, []).append(elapsed)
-                centres[threads] = final.centres
-            t1, t2 = min(times[1]), min(times[2])
-            print(f"N = {n:>7d}: one thread {t1:7.2f} s, two {t2:7.2f} s: {t1 / t2:.2f}x "
-                  f"(best of {len(times[1])}); identical packings: "
-                  f"{np.array_equal(centres[1], centres[2])}")
+            times, centres = {w: [] for w in ways}, {}
+            for rep in range(4 if n <= 20_000 else 1):
+                for way in ways if rep % 2 == 0 else ways[::-1]:
+                    if way == "chosen":
+                        os.environ.pop("SOLDERPASTE_THREADS", None)
+                    else:
+                        os.environ["SOLDERPASTE_THREADS"] = way
+                    elapsed, final, hist = relax_equal(n, 0)
+                    times[way].append(elapsed)
+                    centres[way] = final.centres
+            med = {w: float(np.median(t)) for w, t in times.items()}
+            same = all(np.array_equal(centres["1"], centres[w]) for w in ways)
+            print(f"N = {n:>7d}: median of {len(times['1'])}: one thread {med['1']:7.2f} s, "
+                  f"two {med['2']:7.2f} s, chosen {med['chosen']:7.2f} s (against one "
+                  f"{med['chosen'] / med['1']:.2f}, against two {med['chosen'] / med['2']:.2f});"
+                  f" all runs {', '.join(f'{w}: ' + ' '.join(f'{t:.2f}' for t in times[w]) for w in ways)};"
+                  f" identical packings: {same}")
             sys.stdout.flush()
     finally:
         if before is None:
