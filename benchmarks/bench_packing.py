@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import resource
 import sys
 import time
@@ -123,12 +124,16 @@ def speed(args) -> None:
         from solderpaste.packing._kernels import sweep_threads
 
         parts = 2 if n >= CellGrid.THREAD_MIN_N and sweep_threads() >= 2 else 1
-        if parts == 1 and n < CellGrid.SCHEDULE_MIN_N:
-            how = "sweeps in the random order"
-        elif parts == 2 and n < CellGrid.SWEEP_ORDER_MAX_N:
-            how = "sweeps in 2 threads, each half of the box in the random order"
+        one = "sweeps in the random order" if n < CellGrid.SCHEDULE_MIN_N \
+            else "planned sweeps in 1 thread"
+        two = "each half of the box in the random order" if n < CellGrid.SWEEP_ORDER_MAX_N \
+            else "planned"
+        if parts == 1:
+            how = one
+        elif os.environ.get("SOLDERPASTE_THREADS", "").strip():
+            how = f"sweeps in 2 threads, {two}"
         else:
-            how = f"planned sweeps in {parts} thread{'s' if parts > 1 else ''}"
+            how = f"each block as measured faster: {one}, or 2 threads, {two}"
         print(f"N = {n:>7d}: {min(times):8.2f} s (best of {repeats}; target {target:g} s; "
               f"{how}), " + outcome(n, min(times), final, hist))
         sys.stdout.flush()

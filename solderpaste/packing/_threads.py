@@ -5,8 +5,9 @@ the seam for the other's particles (:mod:`solderpaste.packing._kernels`). Whethe
 depends on the machine, not on the packing: on one 2-core machine whole relaxations of 3000
 particles took 0.84 of the time of one thread; on another, a virtual machine whose host took
 its second processor away whenever both were busy (its steal time rose from 0.1 s to 2.2 s in
-a 5 s run), two threads took 1.0 to 2.3 times as long, and blocks of sweeps in two threads
-alternating with blocks in one took 1.3 times as long at 2x10^4. Both give the same packing to
+a 5 s run), two threads took 1.0 to 2.3 times as long at 3000, and at 2x10^4 blocks of sweeps
+in two threads took 1.3 times as long as blocks in one in one hour, and whole runs 0.75 in
+the next. Both give the same packing to
 the last bit, so the count is a free choice: :class:`ThreadChoice` makes it block by block
 (a block is the sweeps of one sweep order, whose plan is made anew anyway) from the time the
 planned sweeps of the last blocks took in each count, trying the other count now and then.
