@@ -216,8 +216,8 @@ def _recurrence(function: str, terms: int):
     block ``L = t + 1 - 2n`` (and rows of blocks ``L - 1``, ``L - 2``) against row ``n`` of a
     coefficient array. So, once block ``L`` is complete, one matrix product per term gives
     every state that reads it, for every ``n`` at once: the states ``(n, L - q, q)``,
-    ``q = 1..L``, of the totals ``L + 2n - 1``. The columns beyond a block's largest ``n``
-    are zero, so the sums may run over the full width.
+    ``q = 1..L``, of the totals ``L + 2n - 1``. The sums over ``s`` stop at the largest ``n``
+    of blocks up to ``L`` (the columns beyond are zero).
     """
     import numpy as np
 
@@ -240,7 +240,7 @@ def _recurrence(function: str, terms: int):
 
     for L in range(1, terms + 1):
         n = np.arange(1, (MAX_TERMS + 2 - L) // 2 + 1)       # t = L + 2n - 1 <= MAX_TERMS + 1
-        s = min(L // 2 + 2, width)                           # blocks <= L: n <= max(1, L // 2)
+        s = L // 2 + 2                                       # blocks <= L: n <= max(1, L // 2)
         q = np.arange(1, L + 1)
 
         def rows_of(U, total, q_first, q_last, shift):
