@@ -2109,10 +2109,12 @@ class CellGrid:
     #: this fraction of their budget (beyond the smaller fraction when a new walk is made).
     SCHEDULE_DRIFT = 0.75
     SCHEDULE_PLAN_DRIFT = 0.4
-    #: Planned sweeps run in two threads from this many particles on, where
+    #: Planned sweeps may run in two threads from this many particles on, where
     #: :func:`sweep_threads` allows: each thread sweeps half the box, the second one kept
     #: waiting for its parts (:class:`_SweepServer`). Whole runs in two threads took 1.04 of
-    #: the time of one at 1000 particles, 0.88 at 2000 and 0.84 at 3000.
+    #: the time of one at 1000 particles, 0.88 at 2000 and 0.84 at 3000 on one machine; on
+    #: another, 1.0-2.3 at 3000, hence the choice per block by measurement
+    #: (:class:`~solderpaste.packing._threads.ThreadChoice`).
     THREAD_MIN_N = 2000
     #: Below this many particles, the two threads' plan is the sweep order itself, each
     #: thread taking its half of the box (:func:`_rank_parts`; from PREFETCH_MIN_N on asking
