@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
@@ -72,7 +74,9 @@ def test_the_chosen_counts_give_the_packing_of_one_thread_to_the_bit(monkeypatch
     # of one thread, bit for bit, with both counts used.
     monkeypatch.setattr(CellGrid, "THREAD_MIN_N", 0)
     monkeypatch.setattr(CellGrid, "SCHEDULE_MIN_N", 0)
-    monkeypatch.setattr(kernels, "sweep_threads", lambda: 2)
+    # two processors, whatever this machine has; SOLDERPASTE_THREADS still fixes the count
+    monkeypatch.setattr(kernels, "sweep_threads",
+                        lambda: int(os.environ.get("SOLDERPASTE_THREADS") or 2))
     rng = np.random.default_rng(12)
     state = generate_collective(np.abs(rng.normal(1.0, 0.1, 1500)), rng, boundary="periodic")
     algorithm = RelocationAlgorithm(first_pass_blocks=4, blocks_per_round=4, max_rounds=3,
@@ -89,7 +93,7 @@ def test_the_chosen_counts_give_the_packing_of_one_thread_to_the_bit(monkeypatch
                                    settle_rounds=0).relax(state, rng, tolerance=1e-3)
     monkeypatch.setattr(CellGrid, "__init__", keeping)
     one = algorithm.relax(start, np.random.default_rng(4), tolerance=1e-4)
-    assert grids[-1]._choice is None
+    assert grids[-1]._choice is None and grids[-1].threads == 1
     monkeypatch.delenv("SOLDERPASTE_THREADS")
     chosen = algorithm.relax(start, np.random.default_rng(4), tolerance=1e-4)
     grid = grids[-1]

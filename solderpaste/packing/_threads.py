@@ -10,7 +10,7 @@ in two threads took 1.3 times as long as blocks in one in one hour, and whole ru
 the next. Both give the same packing to
 the last bit, so the count is a free choice: :class:`ThreadChoice` makes it block by block
 (a block is the sweeps of one sweep order, whose plan is made anew anyway) from the time the
-planned sweeps of the last blocks took in each count, trying the other count now and then.
+sweeps with lists of the last blocks took in each count, trying the other count now and then.
 """
 
 from __future__ import annotations
@@ -26,10 +26,10 @@ class ThreadChoice:
 
     The first :attr:`TRIAL_BLOCKS` blocks alternate (1, 2, 2, 1, ...); after them each block
     takes the count whose last :attr:`WINDOW` measured blocks have the lower median seconds
-    per planned sweep, and every :attr:`EXPLORE_EVERY`-th block the other count, so that a
-    change of the machine's conditions is seen. A block in which no planned sweep ran (its
-    sweeps went another way) measures nothing. It draws no random numbers: the choices
-    depend on the timings only, and the packing does not depend on them at all.
+    per sweep, and every :attr:`EXPLORE_EVERY`-th block the other count, so that a change of
+    the machine's conditions is seen. Only sweeps with lists are timed (the thread count acts
+    on them alone): a block of the dense start measures nothing. It draws no random numbers:
+    the choices depend on the timings only, and the packing does not depend on them at all.
 
     Parameters
     ----------
@@ -55,7 +55,7 @@ class ThreadChoice:
         return 1 if (block + block // 2) % 2 == 0 else 2
 
     def record(self, seconds: float) -> None:
-        """Count one planned sweep of the current block, of ``seconds`` [s] wall time."""
+        """Count one sweep with lists of the current block, of ``seconds`` [s] wall time."""
         self._sum += seconds
         self._count += 1
 
@@ -76,5 +76,5 @@ class ThreadChoice:
         return self.threads
 
     def summary(self) -> dict[int, float]:
-        """The median seconds per planned sweep of each count's recent blocks (NaN if none)."""
+        """The median seconds per sweep of each count's recent blocks (NaN if none)."""
         return {k: (median(v) if v else float("nan")) for k, v in self._times.items()}
