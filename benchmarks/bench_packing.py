@@ -121,7 +121,7 @@ def speed(args) -> None:
         for seed in range(repeats):
             elapsed, final, hist = relax_equal(n, seed)
             times.append(elapsed)
-        from solderpaste.packing._kernels import sweep_threads
+        from solderpaste.packing._kernels import sweep_threads, threads_setting
 
         parts = 2 if n >= CellGrid.THREAD_MIN_N and sweep_threads() >= 2 else 1
         one = "sweeps in the random order" if n < CellGrid.SCHEDULE_MIN_N \
@@ -130,7 +130,7 @@ def speed(args) -> None:
             else "planned"
         if parts == 1:
             how = one
-        elif os.environ.get("SOLDERPASTE_THREADS", "").strip():
+        elif threads_setting() is not None:
             how = f"sweeps in 2 threads, {two}"
         else:
             how = f"each block as measured faster: {one}, or 2 threads, {two}"
@@ -198,8 +198,6 @@ def whole(args) -> None:
 def threads(args) -> None:
     print("== threads: the sweeps in one thread, in two (SOLDERPASTE_THREADS = 1, 2) and in "
           "the count each block chooses (unset), wall time, alternating in one run ==")
-    import os
-
     from solderpaste.packing._kernels import sweep_threads
 
     before = os.environ.get("SOLDERPASTE_THREADS")

@@ -27,14 +27,9 @@ def drive(choice, cost, blocks, sweeps=10, start=0):
     return np.array(used)
 
 
-def test_one_allowed_thread_is_always_one():
-    choice = ThreadChoice(1)
-    assert set(drive(choice, lambda b, t: 1.0 / t, 50)) == {1}
-
-
 @pytest.mark.parametrize("faster", [1, 2])
 def test_it_settles_on_the_faster_count_and_tries_the_other_now_and_then(faster):
-    choice = ThreadChoice(2)
+    choice = ThreadChoice()
     used = drive(choice, lambda b, t: 1.0 if t == faster else 1.6, 240)
     settled = used[ThreadChoice.TRIAL_BLOCKS:]
     share = np.mean(settled == faster)
@@ -47,7 +42,7 @@ def test_it_settles_on_the_faster_count_and_tries_the_other_now_and_then(faster)
 def test_it_follows_the_machine_when_the_second_thread_stops_paying():
     # two threads pay for 100 blocks, then cost twice one thread's time (the host takes the
     # second processor away): within a few blocks of the change it runs in one thread
-    choice = ThreadChoice(2)
+    choice = ThreadChoice()
     before = drive(choice, lambda b, t: 1.0 / t, 100)
     assert np.mean(before[ThreadChoice.TRIAL_BLOCKS:] == 2) > 0.9
     after = drive(choice, lambda b, t: 1.0 if t == 1 else 2.0, 100, start=100)
@@ -61,7 +56,7 @@ def test_it_follows_the_machine_when_the_second_thread_stops_paying():
 
 
 def test_a_block_without_timed_sweeps_measures_nothing():
-    choice = ThreadChoice(2)
+    choice = ThreadChoice()
     for _ in range(10):  # the dense start: no sweep with lists, nothing recorded
         choice.next_block()
     assert all(np.isnan(v) for v in choice.summary().values())
@@ -103,3 +98,17 @@ def test_the_chosen_counts_give_the_packing_of_one_thread_to_the_bit(monkeypatch
     assert np.array_equal(one[0].centres, chosen[0].centres)
     assert np.array_equal(one[0].radii, chosen[0].radii)
     assert np.array_equal(one[1].mean_overlap, chosen[1].mean_overlap)
+
+
+@pytest.mark.parametrize("value, fixed", [("", None), ("  ", None), ("1", 1), ("3", 3),
+                                          ("0", 1), ("many", 1)])
+def test_solderpaste_threads_fixes_the_count_or_leaves_the_choice(value, fixed, monkeypatch):
+    monkeypatch.setenv("SOLDERPASTE_THREADS", value)
+    assert kernels.threads_setting() == fixed
+    # two processors, whatever this machine has
+    monkeypatch.setattr(kernels, "sweep_threads", lambda: kernels.threads_setting() or 2)
+    grid = CellGrid(np.random.default_rng(0).random((3000, 3)) * 30.0, np.ones(3000),
+                    np.full(3, 30.0), periodic=True)
+    # fixed: the set count (at most 2); unset: the choice, which starts with a trial block
+    assert grid.threads == (min(2, fixed) if fixed is not None else 1)
+    assert (grid._choice is None) == (fixed is not None)

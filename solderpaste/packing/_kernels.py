@@ -150,16 +150,25 @@ sweep_kernel = njit(cache=True, error_model="numpy", **_borrowing_options())
 sweep_kernel_nogil = njit(cache=True, nogil=True, error_model="numpy", **_borrowing_options())
 
 
+def threads_setting() -> int | None:
+    """The thread count ``SOLDERPASTE_THREADS`` fixes (at least 1; 1 where it is not a
+    number), or None where it is unset: then the grid chooses (:class:`CellGrid`)."""
+    value = os.environ.get("SOLDERPASTE_THREADS", "").strip()
+    if not value:
+        return None
+    try:
+        return max(1, int(value))
+    except ValueError:
+        return 1
+
+
 def sweep_threads() -> int:
     """Threads a large packing's planned sweeps may use: ``SOLDERPASTE_THREADS`` where set
     (1 turns the second thread off; the packing is the same to the bit either way), else
     the processors this process may run on, at most 2."""
-    value = os.environ.get("SOLDERPASTE_THREADS", "").strip()
-    if value:
-        try:
-            return max(1, int(value))
-        except ValueError:
-            return 1
+    fixed = threads_setting()
+    if fixed is not None:
+        return fixed
     try:
         return min(2, len(os.sched_getaffinity(0)))
     except AttributeError:  # not on every platform
@@ -2378,12 +2387,12 @@ class CellGrid:
         if threading.current_thread() is not threading.main_thread():
             return 1
         allowed = min(2, sweep_threads())
-        if allowed < 2 or os.environ.get("SOLDERPASTE_THREADS", "").strip():
+        if allowed < 2 or threads_setting() is not None:
             return allowed
         if self._choice is None:
             from solderpaste.packing._threads import ThreadChoice
 
-            self._choice = ThreadChoice(allowed)
+            self._choice = ThreadChoice()
         return self._choice.threads
 
     def _may_schedule(self, order_ids, order_slots) -> bool:

@@ -30,23 +30,19 @@ class ThreadChoice:
     the machine's conditions is seen. Only sweeps with lists are timed (the thread count acts
     on them alone): a block of the dense start measures nothing. It draws no random numbers:
     the choices depend on the timings only, and the packing does not depend on them at all.
-
-    Parameters
-    ----------
-    allowed : int
-        The most threads allowed (1 or 2); with 1 every block takes 1.
+    The grid makes one only where two threads are allowed (``CellGrid.threads`` in
+    :mod:`solderpaste.packing._kernels`).
     """
 
     TRIAL_BLOCKS = 4
     WINDOW = 5
     EXPLORE_EVERY = 12
 
-    def __init__(self, allowed: int) -> None:
-        self.allowed = 2 if allowed >= 2 else 1
+    def __init__(self) -> None:
         self._times: dict[int, deque] = {1: deque(maxlen=self.WINDOW),
                                          2: deque(maxlen=self.WINDOW)}
         self._blocks = 0
-        self.threads = 1 if self.allowed == 1 else self._trial(0)
+        self.threads = self._trial(0)
         self._sum = 0.0
         self._count = 0
 
@@ -65,8 +61,6 @@ class ThreadChoice:
             self._times[self.threads].append(self._sum / self._count)
         self._sum, self._count = 0.0, 0
         self._blocks += 1
-        if self.allowed == 1:
-            return 1
         b = self._blocks
         if b < self.TRIAL_BLOCKS or not (self._times[1] and self._times[2]):
             self.threads = self._trial(b)
