@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 from importlib import resources
 from pathlib import Path
 
@@ -83,11 +84,25 @@ def _run_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
 
 
+def _one_line_warnings(shown):
+    """A ``warnings.showwarning`` that prints solderpaste's own warnings as one line each, as
+    its errors are (they say what is wrong and what to do; the source line adds nothing), and
+    hands the others to ``shown``."""
+    def show(message, category, filename, lineno, file=None, line=None) -> None:
+        if category.__module__.startswith("solderpaste"):
+            print(f"solderpaste: warning: {message}", file=sys.stderr if file is None else file)
+        else:
+            shown(message, category, filename, lineno, file, line)
+    return show
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"list": _list, "run": _run, "show": _show, "rerun": _rerun,
-                "report": _report, "demo": _demo}[args.command](args)
+        with warnings.catch_warnings():  # puts showwarning back on the way out
+            warnings.showwarning = _one_line_warnings(warnings.showwarning)
+            return {"list": _list, "run": _run, "show": _show, "rerun": _rerun,
+                    "report": _report, "demo": _demo}[args.command](args)
     except SolderpasteError as exc:
         print(f"solderpaste: error: {exc}", file=sys.stderr)
         return 2

@@ -1,8 +1,9 @@
-"""Every example scene runs, and its Dataset survives an archive round trip (the gallery's
-scripts are run by test_gallery.py)."""
+"""Every example scene runs, its packings relaxed to their tolerance, and its Dataset survives
+an archive round trip (the gallery's scripts are run by test_gallery.py)."""
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import pytest
@@ -11,6 +12,7 @@ import xarray as xr
 import solderpaste
 from solderpaste import io
 from solderpaste.core.dataset import strip_timings
+from solderpaste.core.relaxation import RelaxationConvergenceWarning
 from solderpaste.plot import save_figures
 
 from cf_check import cf_problems
@@ -23,7 +25,9 @@ SCENES = sorted((EXAMPLES / "scenes").glob("*.toml"))
 def test_example_scene_runs_draws_and_round_trips(scene, tmp_path):
     if "farris" in scene.name:
         pytest.importorskip("solderpaste_farris")
-    ds = solderpaste.run(scene)
+    with warnings.catch_warnings():  # an example shows relaxed packings, not unrelaxed ones
+        warnings.simplefilter("error", RelaxationConvergenceWarning)
+        ds = solderpaste.run(scene)
     group = io.save(ds, tmp_path / "a.nc")
     xr.testing.assert_identical(io.open_study(tmp_path / "a.nc", group), ds)
     (png, *_) = save_figures(ds, tmp_path)

@@ -10,6 +10,7 @@ import xarray as xr
 import solderpaste
 from solderpaste import io
 from solderpaste.core.errors import SceneError
+from solderpaste.core.relaxation import RelaxationConvergenceWarning
 from solderpaste.studies import microstructure as sm
 
 RADIUS = 15e-6
@@ -93,7 +94,8 @@ def test_microstructure_from_an_archived_packing(tmp_path):
 def test_unconverged_packing_is_flagged_or_refused():
     with pytest.raises(SceneError, match="converge"):
         solderpaste.run(micro_scene(max_sweeps=1))
-    ds = solderpaste.run(micro_scene(max_sweeps=1, unconverged="include"))
+    with pytest.warns(RelaxationConvergenceWarning, match="used in the statistics"):
+        ds = solderpaste.run(micro_scene(max_sweeps=1, unconverged="include"))
     assert int(ds["converged"].sum()) == 0  # used, but flagged
 
 
@@ -197,7 +199,8 @@ def test_table_6_1_from_simulated_packings():
         {"name": "lognormal", "mean": RADIUS, "std": 0.22 * RADIUS, "label": "0.22"},
         {"name": "lognormal", "mean": RADIUS, "std": 0.30 * RADIUS, "label": "0.30"}],
         n_particles=3000, seeds=3, tolerance=1e-4, compare_phi=[0.5], unconverged="include")
-    ds = solderpaste.run(scene)
+    with pytest.warns(RelaxationConvergenceWarning, match="max_rounds"):
+        ds = solderpaste.run(scene)
     rho = ds["mean_packing_density"].values
     np.testing.assert_allclose(rho, [0.60, 0.62, 0.63], atol=0.012)
     assert rho[0] < rho[1] < rho[2]
@@ -255,9 +258,10 @@ def test_powder_design_leaves_out_ratios_beyond_the_window_and_marks_the_best():
 def test_figure_6_10_mixture_packs_to_about_0_63():
     # thesis 6.1.3: the mixture's random loose packing density is about 0.63
     # (its packings mostly stop at the relocation's max_rounds unconverged: included)
-    ds = solderpaste.run(design_scene(n_particles=3000, seeds=2, tolerance=1e-4,
-                                      size_ratios=[1.0], large_fractions=[0.2],
-                                      unconverged="include"))
+    with pytest.warns(RelaxationConvergenceWarning, match="max_rounds"):
+        ds = solderpaste.run(design_scene(n_particles=3000, seeds=2, tolerance=1e-4,
+                                          size_ratios=[1.0], large_fractions=[0.2],
+                                          unconverged="include"))
     rho = float(ds["mean_packing_density"].sel(distribution="two normals"))
     assert rho == pytest.approx(0.63, abs=0.015)
 

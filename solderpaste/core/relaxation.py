@@ -57,8 +57,8 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = [
     "BOUNDARIES", "DEFAULT_INITIAL_DENSITY", "DEFAULT_TOLERANCE", "NOMINAL_CONTACTS",
-    "HistoryRecorder", "PackingState", "RelaxationAlgorithm", "RelaxationHistory",
-    "check_box_fits", "generate_collective",
+    "HistoryRecorder", "PackingState", "RelaxationAlgorithm", "RelaxationConvergenceWarning",
+    "RelaxationHistory", "check_box_fits", "generate_collective",
 ]
 
 #: The boundaries a packing box may have.
@@ -328,7 +328,8 @@ class RelaxationHistory:
     At the end: ``converged`` (the algorithm met its stopping rule before ``max_sweeps``),
     ``final_mean_overlap``, ``final_max_overlap`` and ``final_overlap_pairs`` measured on the
     final state (the error estimate of the packing against the tolerance), ``tolerance``,
-    ``wall_time`` [s] and algorithm-specific ``counters`` (e.g. expansions).
+    ``wall_time`` [s], algorithm-specific ``counters`` (e.g. expansions) and the
+    ``max_sweeps`` it ran under (None: no limit).
     """
 
     mean_overlap: Any
@@ -345,10 +346,24 @@ class RelaxationHistory:
     tolerance: float
     wall_time: float
     counters: dict[str, int] = field(default_factory=dict)
+    max_sweeps: int | None = None
 
     @property
     def sweeps(self) -> int:
         return int(len(self.mean_overlap))
+
+    @property
+    def stopped_at_max_sweeps(self) -> bool:
+        """Whether the relaxation ran out of its ``max_sweeps`` (rather than stopping by its
+        own rule)."""
+        return self.max_sweeps is not None and self.sweeps >= self.max_sweeps
+
+
+class RelaxationConvergenceWarning(UserWarning):
+    """A relaxation ended above its tolerance (``history.converged`` False): the statistics
+    of its packing describe one not yet relaxed. The studies that make packings give this
+    warning once per study, with the algorithm's advice
+    (:meth:`RelaxationAlgorithm.unconverged_advice`)."""
 
 
 class HistoryRecorder:
@@ -418,7 +433,8 @@ class HistoryRecorder:
             final_mean_overlap=float(final_mean_overlap),
             final_max_overlap=float(final_max_overlap),
             final_overlap_pairs=int(final_overlap_pairs), tolerance=self.tolerance,
-            wall_time=time.perf_counter() - self._start, counters=dict(counters or {}))
+            wall_time=time.perf_counter() - self._start, counters=dict(counters or {}),
+            max_sweeps=self.max_sweeps)
 
     def close(self) -> None:
         if self._bar is not None:
@@ -454,6 +470,16 @@ class RelaxationAlgorithm(Model):
     def expected_sweeps(self, state: PackingState) -> int | None:
         """A rough number of sweeps, for the progress bar; ``None`` when unknown."""
         return None
+
+    def unconverged_advice(self, history: RelaxationHistory) -> str:
+        """What to change where a relaxation ended as ``history`` did, above its tolerance:
+        a clause for :class:`RelaxationConvergenceWarning` and the studies' errors. An
+        algorithm with a limit of its own (rounds, stages) says which to raise."""
+        if history.stopped_at_max_sweeps:
+            return (f"raise max_sweeps (it stopped at {history.max_sweeps}) or loosen the "
+                    "tolerance")
+        return ("loosen the tolerance, or give the algorithm more work (see the parameters "
+                f"of relaxation {self.name!r} in the scene reference)")
 
     # -- public API (template method) --------------------------------------------------------
     def relax(self, state: PackingState, rng: np.random.Generator, *,

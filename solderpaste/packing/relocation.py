@@ -322,6 +322,17 @@ class RelocationAlgorithm(RelaxationAlgorithm):
         return p["sweeps_per_block"] * (p["first_pass_blocks"] + 12 * p["blocks_per_round"]
                                         + p["settle_rounds"] * p["settle_blocks"])
 
+    def unconverged_advice(self, history) -> str:
+        """Raise ``max_rounds`` where every round ran and no check passed (10^5 particles and
+        more need more than the thesis' 30), else the generic advice."""
+        if history.stopped_at_max_sweeps:
+            return super().unconverged_advice(history)
+        rounds = self._params["max_rounds"]
+        return (f"raise the relaxation's max_rounds (all {rounds} ran without a passing "
+                "check; a walled box of 10^5 equal spheres took 35; in a scene, [models] "
+                f'relaxation = {{name = "relocation", max_rounds = {2 * rounds}}}) or loosen '
+                "the tolerance")
+
     def _relax(self, state: PackingState, rng, *, tolerance: float,
                recorder: HistoryRecorder) -> PackingState:
         import numpy as np

@@ -62,7 +62,7 @@ def packing_point(dist, relax, n_particles: int, settings: dict[str, Any], *, se
         _MEMO.move_to_end(key)
         return _MEMO[key]
     res = pack_point(dist, relax, n_particles, settings, (), seed=seed)
-    out = {k: res[k] for k in ("state", "history", "sampled", "wall_time")}
+    out = {k: res[k] for k in ("state", "history", "sampled", "wall_time", "advice")}
     if n_particles <= MEMO_MAX_N:
         _MEMO[key] = out
         while len(_MEMO) > MEMO_SIZE:
@@ -93,25 +93,36 @@ def _powder_settings(scene: Scene) -> dict[str, Any]:
                               "max_sweeps")}
 
 
-def _check_unconverged(converged, labels, policy: str, study: str):
-    """Apply ``unconverged``: 'raise' on any, 'exclude' (all of a powder excluded: raise)."""
+def _check_unconverged(converged, labels, policy: str, study: str, advice=()):
+    """Apply ``unconverged``: 'raise' on any, 'exclude' (all of a powder excluded: raise).
+    ``advice``: what the relaxation says to change, per packing ('' where it converged).
+    Packings left out ('exclude') or used unconverged ('include') are said in one
+    :class:`~solderpaste.core.relaxation.RelaxationConvergenceWarning`."""
     import numpy as np
 
+    from solderpaste.core.relaxation import RelaxationConvergenceWarning
+
     conv = np.asarray(converged, dtype=bool)
+    todo = "; ".join(dict.fromkeys(a for a in advice if a)) or \
+        "raise max_sweeps or loosen the tolerance"
     bad = [labels[i] for i in range(conv.shape[0]) if not conv[i].all()]
     if policy == "raise" and bad:
         raise SceneError(f"{study}: the packing of powder {bad[0]!r} did not converge for "
                          f"{int((~conv[labels.index(bad[0])]).sum())} of {conv.shape[1]} seeds "
-                         "(raise max_sweeps, loosen tolerance, or set unconverged = "
-                         "'exclude' or 'include').")
+                         f"({todo}; or set unconverged = 'exclude' or 'include').")
     if policy == "exclude":
         none = [labels[i] for i in range(conv.shape[0]) if not conv[i].any()]
         if none:
             raise SceneError(f"{study}: no packing of powder {none[0]!r} converged, so it has "
-                             "no packing density (raise max_sweeps, loosen tolerance, or set "
-                             "unconverged = 'include' to use the unconverged packings).")
-        return conv
-    return np.ones_like(conv)
+                             f"no packing density ({todo}; or set unconverged = 'include' to "
+                             "use the unconverged packings).")
+    if bad:
+        what = "left out of" if policy == "exclude" else "used in"
+        warnings.warn(f"{study}: {int((~conv).sum())} of {conv.size} packings (of "
+                      f"{', '.join(repr(b) for b in bad)}) did not converge and were {what} "
+                      f"the statistics (unconverged = {policy!r}): {todo}.",
+                      RelaxationConvergenceWarning, stacklevel=3)
+    return conv if policy == "exclude" else np.ones_like(conv)
 
 
 def _seed_stats(values, use):
@@ -180,11 +191,11 @@ def microstructure_point(dist, relax, n_particles: int, settings: dict[str, Any]
     start = time.perf_counter()
     if "state" in options:  # from an archive
         packed = {"state": options["state"], "converged": options["converged"],
-                  "sampled": options["state"].radii}
+                  "sampled": options["state"].radii, "advice": ""}
     else:
         res = packing_point(dist, relax, n_particles, settings, seed=seed)
         packed = {"state": res["state"], "converged": bool(res["history"].converged),
-                  "sampled": res["sampled"]}
+                  "sampled": res["sampled"], "advice": res["advice"]}
     # the disturbance draws from a stream of its own, so it never shifts the packing's
     rng = generator(np.random.SeedSequence(0) if seed is None else seed.spawn(1)[0])
     state = packed["state"]
@@ -193,6 +204,7 @@ def microstructure_point(dist, relax, n_particles: int, settings: dict[str, Any]
              for t in options["thresholds"]]
     out: dict[str, Any] = {
         "packing_density": state.packing_density, "converged": packed["converged"],
+        "advice": packed["advice"],
         # of the powder as sampled (the 'grow' step enlarges a few loose particles)
         "radius_relative_std": float(np.std(packed["sampled"]) / np.mean(packed["sampled"])),
         "mean_neighbour_number": [s.mean_neighbours for s in stats],
@@ -372,7 +384,8 @@ class MicrostructureStudy(Study):
         grid = lambda key: np.array([r[key] for r in results], dtype=float).reshape(
             *shape, *np.shape(results[0][key]))
         conv = grid("converged").astype(bool)
-        _check_unconverged(conv, labels, p["unconverged"], "microstructure")
+        _check_unconverged(conv, labels, p["unconverged"], "microstructure",
+                           [r["advice"] for r in results])
         data: dict[str, Any] = {}
 
         def put(name, dims, value):
@@ -455,7 +468,7 @@ def _density_point(dist, relax, n_particles, settings, *, seed=None) -> dict[str
     r = res["sampled"]
     return {"packing_density": res["state"].packing_density,
             "converged": bool(res["history"].converged), "wall_time": res["wall_time"],
-            "radius_relative_std": float(np.std(r) / np.mean(r))}
+            "radius_relative_std": float(np.std(r) / np.mean(r)), "advice": res["advice"]}
 
 
 def _pack_powders(scene, powders, relax, settings, n_particles, n_seeds, *, executor, progress,
@@ -473,6 +486,7 @@ def _pack_powders(scene, powders, relax, settings, n_particles, n_seeds, *, exec
     shape = (len(every), n_seeds)
     out = {k: np.array([r[k] for r in results], dtype=float).reshape(shape)
            for k in ("packing_density", "converged", "wall_time", "radius_relative_std")}
+    out["advice"] = [r["advice"] for r in results]
     return out
 
 
@@ -585,7 +599,8 @@ class PowderViscosity(Study):
         packs = _pack_powders(scene, powders, relax, settings, p["n_particles"], n_seeds,
                               executor=executor, progress=progress)
         conv = packs["converged"].astype(bool)
-        use = _check_unconverged(conv, labels, p["unconverged"], "powder-viscosity")
+        use = _check_unconverged(conv, labels, p["unconverged"], "powder-viscosity",
+                                 packs["advice"])
         rho_mean, rho_se = _seed_stats(packs["packing_density"], use)
         phi = np.asarray(scene.values("phi"), float)
         cmp_phi = np.asarray(p["compare_phi"], float)
@@ -747,7 +762,8 @@ class PowderDesign(Study):
                               executor=executor, progress=progress, extra=design)
         conv = packs["converged"].astype(bool)
         every = labels + [lab for lab, _ in design]
-        use = _check_unconverged(conv[:len(powders)], labels, p["unconverged"], "powder-design")
+        use = _check_unconverged(conv[:len(powders)], labels, p["unconverged"], "powder-design",
+                                 packs["advice"][:conv[:len(powders)].size])
         # a design point none of whose packings converged is left out (NaN), not raised
         use_all = np.vstack([use, conv[len(powders):] if p["unconverged"] != "include"
                              else np.ones_like(conv[len(powders):])])

@@ -19,6 +19,8 @@ from __future__ import annotations
 import json
 import math
 import time
+import warnings
+from collections.abc import Iterable
 from typing import Any
 
 from solderpaste.core.errors import SceneError
@@ -27,7 +29,8 @@ from solderpaste.core.study import ModelSlot, Output, Study
 from solderpaste.studies.scene import Scene
 from solderpaste.studies.sweep import map_points
 
-__all__ = ["PackingConvergence", "PackingStudy", "PackingSweep", "pack_point"]
+__all__ = ["PackingConvergence", "PackingStudy", "PackingSweep", "convergence_verdict",
+           "pack_point", "warn_unconverged"]
 
 AXES = ("x", "y", "z")
 
@@ -155,6 +158,9 @@ def pack_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, Any
                                      max_sweeps=settings["max_sweeps"], progress=progress)
     out: dict[str, Any] = {
         "state": final, "history": history, "sampled": sampled,
+        # what to change, where it ended above its tolerance (said by the parent: see
+        # warn_unconverged)
+        "advice": "" if history.converged else algorithm.unconverged_advice(history),
         "packing_density": final.packing_density,
         "powder_packing_density": st.powder_packing_density(sampled, final),
         "radius_relative_std": float(np.std(sampled) / np.mean(sampled)),
@@ -182,6 +188,33 @@ def pack_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, Any
             out["isotropy"] = None
     out["wall_time"] = time.perf_counter() - start
     return out
+
+
+def warn_unconverged(study: str, packings: Iterable[tuple[bool, float, float, str]]) -> None:
+    """One :class:`~solderpaste.core.relaxation.RelaxationConvergenceWarning` for the packings
+    of a study that ended above their tolerance, if any: how many, the worst, and what to
+    change. ``packings``: ``(converged, final mean relative overlap, tolerance, advice)`` of
+    each (the advice from :func:`pack_point`). Given by the parent process, where the results
+    come together: a warning in a process or dask worker would not reach the user."""
+    from solderpaste.core.relaxation import RelaxationConvergenceWarning
+
+    rows = list(packings)
+    bad = [r for r in rows if not r[0]]
+    if not bad:
+        return
+    worst = max(bad, key=lambda r: r[1] / r[2])
+    advice = "; ".join(dict.fromkeys(r[3] for r in bad if r[3]))
+    warnings.warn(f"{study}: {len(bad)} of {len(rows)} packings ended above their tolerance "
+                  f"(the worst with a mean relative overlap of {worst[1]:.3g}, tolerance "
+                  f"{worst[2]:g}; 'converged' is 0 for them in the Dataset)"
+                  + (f": {advice}." if advice else "."),
+                  RelaxationConvergenceWarning, stacklevel=3)
+
+
+def convergence_verdict(res: dict[str, Any]) -> tuple[bool, float, float, str]:
+    """A :func:`pack_point` result as :func:`warn_unconverged` takes it."""
+    hist = res["history"]
+    return bool(hist.converged), hist.final_mean_overlap, hist.tolerance, res["advice"]
 
 
 def _has_core(state, margin: float) -> bool:
@@ -316,6 +349,7 @@ class PackingStudy(Study):
         # One point: its own relaxation shows the progress bar (map_points' bar needs two).
         (res,) = map_points(pack_point, [(dist, relax, n, settings, wanted, progress)],
                             executor=executor, seed=scene.seed, progress=False)
+        warn_unconverged(self.name, [convergence_verdict(res)])
         state, hist = res["state"], res["history"]
         o = self.output
         data: dict[str, Any] = {}
@@ -488,6 +522,7 @@ class PackingSweep(Study):
                         where.append((ci, *index, ni, k))
         results = map_points(pack_point, tasks, executor=executor, seed=scene.seed,
                              progress=progress, description="packings")
+        warn_unconverged(self.name, [convergence_verdict(res) for res in results])
         shape = (len(choices), *[len(v) for v, _ in sweep_dims.values()], len(n_values),
                  n_seeds)
         scalars = [v for v in ("packing_density", "powder_packing_density",
@@ -555,7 +590,7 @@ def convergence_point(dist, relax, n_particles: int, tolerances, settings, wante
                     "wall_time": res["wall_time"],
                     "relaxation_time": hist.wall_time,
                     "sweeps": hist.sweeps, "final_mean_overlap": hist.final_mean_overlap,
-                    "converged": int(hist.converged)})
+                    "converged": int(hist.converged), "verdict": convergence_verdict(res)})
     return out
 
 
@@ -622,6 +657,7 @@ class PackingConvergence(Study):
                  for n in n_values for _ in range(n_seeds)]
         results = map_points(convergence_point, tasks, executor=executor, seed=scene.seed,
                              progress=progress, description="convergence")
+        warn_unconverged(self.name, [row["verdict"] for rows in results for row in rows])
         shape = (len(n_values), len(tolerances), n_seeds)
         keys = ("packing_density", "contact_number", "wall_time", "relaxation_time", "sweeps",
                 "final_mean_overlap", "converged")

@@ -63,7 +63,7 @@ def paste_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, An
     from solderpaste.core.resistance import LubricationRangeWarning
     from solderpaste.hydrodynamics import pair_forces as pf
     from solderpaste.packing.microstructure import disperse
-    from solderpaste.studies.packing import pack_point
+    from solderpaste.studies.packing import convergence_verdict, pack_point
 
     start = time.perf_counter()
     seed = seed if seed is not None else np.random.SeedSequence(0)
@@ -104,6 +104,7 @@ def paste_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, An
         "solid_fraction_achieved": paste.packing_density,
         "radius_relative_std": float(np.std(r) / mean_r),
         "mean_radius": mean_r,
+        "verdict": convergence_verdict(packed),
     }
     res["relative_force_along"] = res["mean_force_along"] / scale
     res["relative_force_across"] = res["mean_force_across"] / scale
@@ -281,6 +282,9 @@ class PairForcesStudy(Study):
                  for c in choices for k in range(n_seeds)]
         results = map_points(paste_point, tasks, executor=executor, seed=scene.seed,
                              progress=progress, description="pastes")
+        from solderpaste.studies.packing import warn_unconverged
+
+        warn_unconverged(self.name, [r["verdict"] for r in results])
         nd, nk, nq = len(choices), edges.size - 1, len(settings["quantiles"])
         data: dict[str, Any] = {}
         dims = ("distribution", "seed")
