@@ -103,7 +103,10 @@ _O_ERR = _o("final_mean_overlap", "1", "final mean relative overlap",
             "the mean relative overlap of the final packing: its error against the tolerance")
 _O_SWEEPS = _o("sweeps", "1", "relaxation sweeps", "sweeps the relaxation took")
 _O_CONV = _o("converged", "1", "whether the relaxation converged",
-             "1 if the mean relative overlap met the tolerance, 0 if max_sweeps stopped it")
+             "1 if the relaxation met its stopping rule (the relocation: a check of the mean "
+             "relative overlap passed; the settling rounds after it may leave "
+             "final_mean_overlap a little above the tolerance), 0 if max_sweeps or the "
+             "algorithm's own limit (the relocation's max_rounds) stopped it first")
 _O_SPREAD = _o("radius_relative_std", "1", "relative standard deviation of the radii",
                "standard deviation over mean of the sampled radii (the x axis of Figures "
                "5.18, 5.19 for a mean radius of 1)")
