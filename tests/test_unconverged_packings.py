@@ -4,6 +4,7 @@ the command line prints it as one line."""
 
 from __future__ import annotations
 
+import math
 import warnings
 
 import numpy as np
@@ -78,6 +79,16 @@ def test_warn_unconverged_counts_names_the_worst_and_each_advice_once():
         warnings.simplefilter("error", RelaxationConvergenceWarning)
         warn_unconverged("some-study", rows[:1])  # all converged: silent
         warn_unconverged("some-study", [])
+
+
+def test_a_stored_packing_that_does_not_say_by_how_much_is_still_counted():
+    # a packing read from an archive knows whether it converged, not its overlap
+    with pytest.warns(RelaxationConvergenceWarning) as record:
+        warn_unconverged("microstructure", [(False, math.nan, math.nan, "")],
+                         consequence="it was used")
+    (message,) = [str(w.message) for w in unconverged_warnings(record)]
+    assert message == ("microstructure: 1 of 1 packings ended above their tolerance "
+                       "(it was used).")
 
 
 def test_the_packing_study_warns_once_with_the_advice_and_flags_the_dataset():

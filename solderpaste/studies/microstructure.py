@@ -22,6 +22,7 @@ small in-process memo keyed by the same and the point's seed keeps them for re-u
 from __future__ import annotations
 
 import json
+import math
 import time
 import warnings
 from collections import OrderedDict
@@ -32,7 +33,8 @@ from solderpaste.core.parameters import Parameter
 from solderpaste.core.study import ModelSlot, Output, Study
 from solderpaste.studies.packing import (_BOUNDARY, _MAX_SWEEPS, _RHO0, _SEEDS, _SHAPE, _TOL,
                                          AXES, _attrs_of, _model_attrs, _settings,
-                                         check_packing_size, pack_point)
+                                         check_packing_size, convergence_verdict,
+                                         joined_advice, pack_point, warn_unconverged)
 from solderpaste.studies.scene import Scene
 from solderpaste.studies.sweep import map_points
 
@@ -93,18 +95,15 @@ def _powder_settings(scene: Scene) -> dict[str, Any]:
                               "max_sweeps")}
 
 
-def _check_unconverged(converged, labels, policy: str, study: str, advice=()):
+def _check_unconverged(converged, labels, policy: str, study: str, verdicts=()):
     """Apply ``unconverged``: 'raise' on any, 'exclude' (all of a powder excluded: raise).
-    ``advice``: what the relaxation says to change, per packing ('' where it converged).
-    Packings left out ('exclude') or used unconverged ('include') are said in one
-    :class:`~solderpaste.core.relaxation.RelaxationConvergenceWarning`."""
+    ``verdicts``: each packing's :func:`~solderpaste.studies.packing.convergence_verdict`,
+    whose advice the refusals give; packings left out ('exclude') or used unconverged
+    ('include') are said in one warning (:func:`~solderpaste.studies.packing.warn_unconverged`)."""
     import numpy as np
 
-    from solderpaste.core.relaxation import RelaxationConvergenceWarning
-
     conv = np.asarray(converged, dtype=bool)
-    todo = "; ".join(dict.fromkeys(a for a in advice if a)) or \
-        "raise max_sweeps or loosen the tolerance"
+    todo = joined_advice(verdicts) or "raise max_sweeps or loosen the tolerance"
     bad = [labels[i] for i in range(conv.shape[0]) if not conv[i].all()]
     if policy == "raise" and bad:
         raise SceneError(f"{study}: the packing of powder {bad[0]!r} did not converge for "
@@ -116,12 +115,9 @@ def _check_unconverged(converged, labels, policy: str, study: str, advice=()):
             raise SceneError(f"{study}: no packing of powder {none[0]!r} converged, so it has "
                              f"no packing density ({todo}; or set unconverged = 'include' to "
                              "use the unconverged packings).")
-    if bad:
-        what = "left out of" if policy == "exclude" else "used in"
-        warnings.warn(f"{study}: {int((~conv).sum())} of {conv.size} packings (of "
-                      f"{', '.join(repr(b) for b in bad)}) did not converge and were {what} "
-                      f"the statistics (unconverged = {policy!r}): {todo}.",
-                      RelaxationConvergenceWarning, stacklevel=3)
+    what = "left out of" if policy == "exclude" else "used in"
+    warn_unconverged(study, verdicts, consequence=f"those of {', '.join(map(repr, bad))} were "
+                     f"{what} the statistics, unconverged = {policy!r}")
     return conv if policy == "exclude" else np.ones_like(conv)
 
 
@@ -191,11 +187,13 @@ def microstructure_point(dist, relax, n_particles: int, settings: dict[str, Any]
     start = time.perf_counter()
     if "state" in options:  # from an archive
         packed = {"state": options["state"], "converged": options["converged"],
-                  "sampled": options["state"].radii, "advice": ""}
+                  "sampled": options["state"].radii,
+                  # a stored packing says whether it converged, not by how much
+                  "verdict": (bool(options["converged"]), math.nan, math.nan, "")}
     else:
         res = packing_point(dist, relax, n_particles, settings, seed=seed)
         packed = {"state": res["state"], "converged": bool(res["history"].converged),
-                  "sampled": res["sampled"], "advice": res["advice"]}
+                  "sampled": res["sampled"], "verdict": convergence_verdict(res)}
     # the disturbance draws from a stream of its own, so it never shifts the packing's
     rng = generator(np.random.SeedSequence(0) if seed is None else seed.spawn(1)[0])
     state = packed["state"]
@@ -204,7 +202,7 @@ def microstructure_point(dist, relax, n_particles: int, settings: dict[str, Any]
              for t in options["thresholds"]]
     out: dict[str, Any] = {
         "packing_density": state.packing_density, "converged": packed["converged"],
-        "advice": packed["advice"],
+        "verdict": packed["verdict"],
         # of the powder as sampled (the 'grow' step enlarges a few loose particles)
         "radius_relative_std": float(np.std(packed["sampled"]) / np.mean(packed["sampled"])),
         "mean_neighbour_number": [s.mean_neighbours for s in stats],
@@ -385,7 +383,7 @@ class MicrostructureStudy(Study):
             *shape, *np.shape(results[0][key]))
         conv = grid("converged").astype(bool)
         _check_unconverged(conv, labels, p["unconverged"], "microstructure",
-                           [r["advice"] for r in results])
+                           [r["verdict"] for r in results])
         data: dict[str, Any] = {}
 
         def put(name, dims, value):
@@ -468,7 +466,8 @@ def _density_point(dist, relax, n_particles, settings, *, seed=None) -> dict[str
     r = res["sampled"]
     return {"packing_density": res["state"].packing_density,
             "converged": bool(res["history"].converged), "wall_time": res["wall_time"],
-            "radius_relative_std": float(np.std(r) / np.mean(r)), "advice": res["advice"]}
+            "radius_relative_std": float(np.std(r) / np.mean(r)),
+            "verdict": convergence_verdict(res)}
 
 
 def _pack_powders(scene, powders, relax, settings, n_particles, n_seeds, *, executor, progress,
@@ -486,7 +485,7 @@ def _pack_powders(scene, powders, relax, settings, n_particles, n_seeds, *, exec
     shape = (len(every), n_seeds)
     out = {k: np.array([r[k] for r in results], dtype=float).reshape(shape)
            for k in ("packing_density", "converged", "wall_time", "radius_relative_std")}
-    out["advice"] = [r["advice"] for r in results]
+    out["verdicts"] = [r["verdict"] for r in results]
     return out
 
 
@@ -600,7 +599,7 @@ class PowderViscosity(Study):
                               executor=executor, progress=progress)
         conv = packs["converged"].astype(bool)
         use = _check_unconverged(conv, labels, p["unconverged"], "powder-viscosity",
-                                 packs["advice"])
+                                 packs["verdicts"])
         rho_mean, rho_se = _seed_stats(packs["packing_density"], use)
         phi = np.asarray(scene.values("phi"), float)
         cmp_phi = np.asarray(p["compare_phi"], float)
@@ -763,7 +762,7 @@ class PowderDesign(Study):
         conv = packs["converged"].astype(bool)
         every = labels + [lab for lab, _ in design]
         use = _check_unconverged(conv[:len(powders)], labels, p["unconverged"], "powder-design",
-                                 packs["advice"][:conv[:len(powders)].size])
+                                 packs["verdicts"][:conv[:len(powders)].size])
         # a design point none of whose packings converged is left out (NaN), not raised
         use_all = np.vstack([use, conv[len(powders):] if p["unconverged"] != "include"
                              else np.ones_like(conv[len(powders):])])

@@ -30,7 +30,7 @@ from solderpaste.studies.scene import Scene
 from solderpaste.studies.sweep import map_points
 
 __all__ = ["PackingConvergence", "PackingStudy", "PackingSweep", "convergence_verdict",
-           "pack_point", "warn_unconverged"]
+           "joined_advice", "pack_point", "warn_unconverged"]
 
 AXES = ("x", "y", "z")
 
@@ -193,29 +193,38 @@ def pack_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, Any
     return out
 
 
-def warn_unconverged(study: str, packings: Iterable[tuple[bool, float, float, str]]) -> None:
+def warn_unconverged(study: str, packings: Iterable[tuple[bool, float, float, str]], *,
+                     consequence: str = "'converged' is 0 for them in the Dataset") -> None:
     """One :class:`~solderpaste.core.relaxation.RelaxationConvergenceWarning` for the packings
-    of a study that ended above their tolerance, if any: how many, the worst, and what to
-    change. ``packings``: ``(converged, final mean relative overlap, tolerance, advice)`` of
-    each (the advice from :func:`pack_point`). Given by the parent process, where the results
-    come together: a warning in a process or dask worker would not reach the user."""
+    of a study that ended above their tolerance, if any: how many, the worst, what it means
+    for the study (``consequence``) and what to change. ``packings``: the
+    :func:`convergence_verdict` of each. Given by the parent process, where the results come
+    together: a warning in a process or dask worker would not reach the user."""
     from solderpaste.core.relaxation import RelaxationConvergenceWarning
 
     rows = list(packings)
     bad = [r for r in rows if not r[0]]
     if not bad:
         return
-    worst = max(bad, key=lambda r: r[1] / r[2])
-    advice = "; ".join(dict.fromkeys(r[3] for r in bad if r[3]))
+    known = [r for r in bad if math.isfinite(r[1] / r[2])]  # a stored packing may not say
+    worst = max(known, key=lambda r: r[1] / r[2]) if known else None
+    how = (f"the worst with a mean relative overlap of {worst[1]:.3g}, tolerance "
+           f"{worst[2]:g}; " if worst else "")
+    advice = joined_advice(rows)
     warnings.warn(f"{study}: {len(bad)} of {len(rows)} packings ended above their tolerance "
-                  f"(the worst with a mean relative overlap of {worst[1]:.3g}, tolerance "
-                  f"{worst[2]:g}; 'converged' is 0 for them in the Dataset)"
-                  + (f": {advice}." if advice else "."),
+                  f"({how}{consequence})" + (f": {advice}." if advice else "."),
                   RelaxationConvergenceWarning, stacklevel=3)
 
 
+def joined_advice(packings: Iterable[tuple[bool, float, float, str]]) -> str:
+    """What the relaxations of the unconverged ``packings`` (:func:`convergence_verdict`) say
+    to change, each distinct advice once ('' if none)."""
+    return "; ".join(dict.fromkeys(r[3] for r in packings if not r[0] and r[3]))
+
+
 def convergence_verdict(res: dict[str, Any]) -> tuple[bool, float, float, str]:
-    """A :func:`pack_point` result as :func:`warn_unconverged` takes it."""
+    """A :func:`pack_point` result as :func:`warn_unconverged` takes it: ``(converged, final
+    mean relative overlap, tolerance, what to change)``."""
     hist = res["history"]
     return bool(hist.converged), hist.final_mean_overlap, hist.tolerance, res["advice"]
 
