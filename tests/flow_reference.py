@@ -54,9 +54,11 @@ def exact(curve, rate: float, stress: bool):
 def agrees(got: float, want, rtol: float = 1e-12) -> bool:
     """A float against the exact value: inf beyond the floats, 0 below half the smallest
     subnormal, and otherwise within ``rtol`` (plus a few subnormal ulps, where a subnormal
-    keeps fewer digits)."""
+    keeps fewer digits). Within ``rtol`` of half the smallest subnormal, where rounding to 0
+    or to that subnormal hangs on digits the float formula cannot keep (a stress
+    5e-324 * (0.5 - 2.6e-43) is 5.2e-43 below the tie), either is right."""
     if want > MAX:
         return got == float("inf")
-    if want < UNDER:
+    if want < UNDER * (1 - rtol):
         return got == 0.0
     return abs(mp.mpf(got) - want) <= rtol * want + 4 * mp.mpf(2) ** -1074

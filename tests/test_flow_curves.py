@@ -277,6 +277,21 @@ def test_regression_a_small_consistency_times_an_overflowing_power_is_finite():
     assert abs(tiny - 1e-320) <= 2 * 5e-324
 
 
+def test_regression_a_stress_just_below_the_underflow_tie_may_round_to_the_subnormal():
+    # Found by the test above: a Cross curve from 0 to 1 with m = 1.4e-45 has eta = 0.5 -
+    # 2.6e-43 at the smallest rate, so its stress lies 5.2e-43 (relative) below half the
+    # smallest subnormal. 5e-324 is one subnormal ulp from the exact value, as close as the
+    # rest of the subnormal range is asked to be; the check asked for exactly 0.
+    curve = solderpaste.load("flow-curve", "cross", zero_shear_viscosity=0.0,
+                             infinite_shear_viscosity=1.0, time_constant=1.0,
+                             rate_exponent=1.401298464324817e-45)
+    want = flow_reference.exact(curve, 5e-324, True)
+    assert 0 < flow_reference.UNDER - want < flow_reference.UNDER * mp.mpf("1e-40")
+    assert curve.shear_stress(5e-324) in (0.0, 5e-324)
+    assert flow_reference.agrees(curve.shear_stress(5e-324), want)
+    assert not flow_reference.agrees(5e-324, flow_reference.UNDER / 2)  # well below: 0 only
+
+
 def test_regression_carreau_that_would_turn_negative_is_refused():
     with pytest.raises(ParameterError, match="power_law_index = 1.5 > 1") as info:
         CarreauCurve(zero_shear_viscosity=1.0, infinite_shear_viscosity=10.0,
