@@ -735,15 +735,6 @@ def _cell_sums(s, x, y, z, r, worst, parts, grid, box, periodic, bufs):
 
 
 @njit(cache=True, inline="always")
-def _separation(x, y, z, pos, c, box0, box1, box2, periodic):
-    """The nearest-image vector from slot ``c`` to ``(x, y, z)`` and its squared length."""
-    dx = _image(x - pos[c, 0], box0, periodic)
-    dy = _image(y - pos[c, 1], box1, periodic)
-    dz = _image(z - pos[c, 2], box2, periodic)
-    return dx, dy, dz, dx * dx + dy * dy + dz * dz
-
-
-@njit(cache=True, inline="always")
 def _add_touch(dx, dy, dz, d, r, rr, sx, sy, sz, srel, worst, moved):
     """Add an overlapping neighbour at ``(dx, dy, dz)`` from the centre, at distance ``d``
     below the contact distance ``rr``, to a relocation's sums (5.19), (5.20): the relative
@@ -769,14 +760,21 @@ def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, bo
     the sweep in the sweep order, the planned sweep and the overlap measure (inlined).
 
     The list is taken in runs of up to :data:`LIST_RUN` entries (``scratch`` has shape
-    (4, LIST_RUN), one per thread): a loop without a branch computes every entry's terms —
-    its relative overlap and move, or exact zeros where it does not overlap — into the
-    scratch, and a second loop sums them in list order (a zero changes no sum: none of them
+    (8, LIST_RUN), one per thread). A first loop copies the run's centres and radii into
+    rows 4-7 of the scratch; a second, without a branch, computes from those rows every
+    entry's terms — its relative overlap and move, or exact zeros where it does not overlap
+    — into rows 0-3; a third sums them in list order (a zero changes no sum: none of them
     can be -0.0), so the sums are the plain reading's to the bit. In a packing near its
     tolerance about half of the listed neighbours overlap, and a loop that tested each one
-    lost more to the branch predictor than computing every entry costs; compiled with
-    numpy's error model (the sweeps), the first loop is a vector loop, 8 entries at a time
-    with AVX-512.
+    lost more to the branch predictor than computing every entry costs. The copy is what
+    makes the second loop a vector loop (8 entries at a time with AVX-512, compiled with
+    numpy's error model as the sweeps are): computing straight from ``pos[nbr[q]]``, the
+    compiler could not rule out that a store into the scratch changes a centre it reads
+    (it cannot check indirect reads), and left the loop scalar, a square root and two
+    divisions per entry in turn. With the copy (the same packing to the bit), a sweep of a
+    relaxed 3000-particle packing in one thread took 0.81-0.91 of its time (median 0.87 of
+    four alternating pairs), whole relaxations of 3000 in one thread 0.84-0.99 (median
+    0.88), and of 2x10^4 0.86-0.96 (median 0.89 of three).
     """
     sx = 0.0
     sy = 0.0
@@ -788,18 +786,28 @@ def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, bo
     end = a + nbr_len[s]
     while a < end:
         b = min(a + LIST_RUN, end)
+        m = b - a
+        # The run's centres and radii, side by side (what lets the next loop be a vector
+        # loop).
+        for k in range(m):
+            c = nbr[a + k]
+            scratch[4, k] = pos[c, 0]
+            scratch[5, k] = pos[c, 1]
+            scratch[6, k] = pos[c, 2]
+            scratch[7, k] = rad[c]
         # Every entry of the run, without a branch (a vector loop): its terms, or zeros.
-        for q in range(a, b):
-            c = nbr[q]
-            dx, dy, dz, d2 = _separation(x, y, z, pos, c, box0, box1, box2, periodic)
-            rr = r + rad[c]
+        for k in range(m):
+            dx = _image(x - scratch[4, k], box0, periodic)
+            dy = _image(y - scratch[5, k], box1, periodic)
+            dz = _image(z - scratch[6, k], box2, periodic)
+            d2 = dx * dx + dy * dy + dz * dz
+            rr = r + scratch[7, k]
             d = math.sqrt(d2)
             hit = (d2 < rr * rr * _REJECT) & (d < rr)
             away = hit & (d > 0.0)
             ov = rr - d
             rel = ov / r if hit else 0.0
             g = ov / d if away else 0.0
-            k = q - a
             scratch[0, k] = rel
             scratch[1, k] = dx * g
             scratch[2, k] = dy * g
@@ -807,7 +815,7 @@ def _list_sums(s, x, y, z, r, worst, pos, rad, nbr_start, nbr_len, nbr, box0, bo
             met += 1 if hit else 0
             moved += 1 if away else 0
         # The sums in list order: a miss adds an exact zero.
-        for k in range(b - a):
+        for k in range(m):
             rel = scratch[0, k]
             srel += rel
             if rel > worst:
@@ -2175,7 +2183,7 @@ class CellGrid:
                        np.zeros(1, np.int64))
         self.lists = False
         self.calm = False  # whether the last sweep moved few particles beyond their budget
-        self._scratch = np.empty((2, 4, LIST_RUN))  # the sweeps' list sums', per thread
+        self._scratch = np.zeros((2, 8, LIST_RUN))  # the sweeps' list sums', per thread
         self.list_builds = 0
         self.rebuilds = -1
         self.schedule = True  # whether sweeps may run in the memory-friendly order
