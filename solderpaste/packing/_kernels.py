@@ -87,9 +87,10 @@ next one does is a coin toss to the processor's branch predictor: a mispredicted
 sweep of 3000 particles more than its arithmetic (perf, on the JIT code). The sweeps' list
 sums (:func:`_list_sums`) therefore compute every listed neighbour's terms, or exact zeros,
 in a loop without a branch that the compiler vectorises (from a copy of the neighbours'
-centres side by side, without which it may not), and add them up in list order afterwards; the cell search keeps its near candidates by moving a write position instead of
-testing, and short neighbour sets are sorted by id by counting ranks. Each gives the plain
-reading's values to the bit.
+centres side by side, without which it may not), and add them up in list order afterwards;
+the cell search keeps its near candidates by moving a write position instead of testing,
+and short neighbour sets are sorted by id by counting ranks. Each gives the plain reading's
+values to the bit.
 
 Agreement with the plain reading
 --------------------------------
