@@ -3,6 +3,9 @@ kernel does what the plain reading (solderpaste.packing.reference) does, to the 
 
 from __future__ import annotations
 
+import platform
+import re
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -332,3 +335,37 @@ def test_the_sweeps_divide_without_a_zero_check():
     for name in ("_sweep", "_sweep_part"):
         assert getattr(_kernels, name).targetoptions.get("error_model") == "numpy", name
     assert _kernels._relist.targetoptions.get("error_model", "python") == "python"
+
+
+@pytest.mark.skipif(platform.machine().lower() not in ("x86_64", "amd64"),
+                    reason="looks for an x86 instruction")
+def test_the_list_sums_compile_to_a_vector_loop():
+    # The branch-free loop of _list_sums pays only as a vector loop. Reading the neighbours'
+    # centres through the list, the compiler could not rule out that the loop's stores into
+    # the scratch change them, and left it scalar: no packed square root in the compiled
+    # sweep. Inlined here as the sweeps inline it, with their error model.
+    from numba import njit
+
+    @njit(error_model="numpy", **_kernels._borrowing_options())
+    def sums(pos, rad, nbr_start, nbr_len, nbr, box, scratch):
+        worst = 0.0
+        total = 0.0
+        for s in range(rad.shape[0]):
+            sx, sy, sz, srel, worst, m, moved = _kernels._list_sums(
+                s, pos[s, 0], pos[s, 1], pos[s, 2], rad[s], worst, pos, rad, nbr_start,
+                nbr_len, nbr, box[0], box[1], box[2], False, scratch)
+            total += sx + sy + sz + srel + m + moved
+        return total
+
+    rng = np.random.default_rng(0)
+    n = 50
+    pos = np.zeros((n, 4))
+    pos[:, :3] = rng.random((n, 3)) * 4.0
+    pos[:, 3] = 0.5
+    nbr = rng.integers(0, n, 10 * n).astype(np.int32)
+    start = np.arange(0, 10 * n + 1, 10, dtype=np.int64)
+    length = np.full(n, 10, np.int64)
+    sums(pos, pos[:, 3], start, length, nbr, np.full(3, 4.0),
+         np.zeros((8, _kernels.LIST_RUN)))
+    asm = sums.inspect_asm(sums.signatures[0])
+    assert re.search(r"\bv?sqrtpd\b", asm), "the list sums' loop compiled without a packed sqrt"
