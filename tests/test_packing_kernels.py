@@ -369,3 +369,11 @@ def test_the_list_sums_compile_to_a_vector_loop():
          np.zeros((8, _kernels.LIST_RUN)))
     asm = sums.inspect_asm(sums.signatures[0])
     assert re.search(r"\bv?sqrtpd\b", asm), "the list sums' loop compiled without a packed sqrt"
+
+
+@pytest.mark.parametrize("bad", [0.0, -1.0, np.nan, np.inf])
+def test_a_grid_refuses_radii_it_cannot_sort_into_levels(bad):
+    # a radius <= 0 once made no radius level at all, and the build wrote out of bounds
+    radii = np.array([1.0, bad, 1.0])
+    with pytest.raises(ValueError, match="finite and > 0"):
+        CellGrid(np.full((3, 3), 2.0), radii, np.full(3, 4.0), periodic=False)

@@ -147,3 +147,16 @@ def test_statistics_are_shared(name):
     assert 0.0 <= contacts.mean() <= 12.0
     assert history.packing_density.size == history.sweeps
     assert np.all(np.diff(history.elapsed_time) >= 0)
+
+
+@pytest.mark.parametrize("name", ["force-biased", "jodrey-tory"])
+def test_regression_a_fast_contraction_stops_at_the_inner_scale(name):
+    # A contraction_rate far below 1 took the outer scale below zero in one step, and the
+    # next pair list was built with negative radii (a segmentation fault, found by the fuzz
+    # tests): the outer scale now never contracts past the inner one.
+    rng = np.random.default_rng(16)
+    state = generate_collective(1.0 + 0.2 * rng.random(5), rng, initial_density=0.3)
+    algorithm = solderpaste.load("relaxation", name, contraction_rate=1e-9)
+    final, history = algorithm.relax(state, rng, tolerance=1e-4, max_sweeps=50)
+    assert np.all(np.isfinite(final.centres)) and np.all(final.radii > 0)
+    assert math.isfinite(history.final_mean_overlap)

@@ -2175,6 +2175,12 @@ class CellGrid:
         self.pos[:, :3] = centres
         self.pos[:, 3] = radii
         self.rad = self.pos[:, 3]
+        if n and not (np.all(np.isfinite(self.rad)) and self.rad.min() > 0.0):
+            # The kernels index the cells by radius level: a radius <= 0 made no level at all
+            # and wrote out of bounds (a crash, found by the fuzz tests through a contraction
+            # that drove force-biased's outer scale below zero).
+            raise ValueError(f"CellGrid: every radius must be finite and > 0, not "
+                             f"{self.rad.min()!r} (a caller scaled them wrongly)")
         self.ids = np.arange(n, dtype=np.int64)
         self.where = np.arange(n, dtype=np.int64)
         self._bufs = (np.empty(n, np.int64), np.empty(n, np.int64), np.empty((n, 5)),

@@ -223,7 +223,8 @@ def jt_moves(pos, rad, box, periodic, pi, pj, adj_start, adj, ref, budget_scale,
         delta = 0
         if gap < 1.0:
             delta = int(math.floor(-math.log10(gap)))
-        f_out = f_out - 0.5 ** delta * step
+        # Towards the inner scale, never past it (as the plain reading does).
+        f_out = max(f_out - 0.5 ** delta * step, f_in)
         if _stale(pos, ref, i, budget_scale * rad[i], box, periodic) or \
                 _stale(pos, ref, j, budget_scale * rad[j], box, periodic):
             status = STALE

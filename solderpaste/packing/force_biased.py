@@ -199,7 +199,9 @@ class ForceBiasedAlgorithm(RelaxationAlgorithm):
                             box=box / f_out, round_index=0)
             gap = f_out - stats[3]
             delta = int(math.floor(-math.log10(gap))) if 0.0 < gap < 1.0 else 0
-            f_out = f_out - 0.5 ** delta * step
+            # The outer scale contracts towards the inner one, never past it: a step of a
+            # fast contraction (a small contraction_rate) would take it below zero.
+            f_out = max(f_out - 0.5 ** delta * step, stats[3])
         f = min(stats[3], f_out)
         return finish_scaled(state, pos, f, recorder, k, converged=converged,
                              counters=counters)

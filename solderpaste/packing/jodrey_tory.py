@@ -221,7 +221,8 @@ def jt_moves_plain(pos, rad, box, periodic, pi, pj, adj_start, adj, ref, budget_
         done += 1
         gap = f_out - f_in
         delta = int(math.floor(-math.log10(gap))) if gap < 1.0 else 0
-        f_out = f_out - 0.5 ** delta * step
+        # Towards the inner scale, never past it (a small contraction_rate took it below 0).
+        f_out = max(f_out - 0.5 ** delta * step, f_in)
         if _stale(pos, ref, i, budget_scale * rad[i], box, periodic) or \
                 _stale(pos, ref, j, budget_scale * rad[j], box, periodic):
             status = STALE
