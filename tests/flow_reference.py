@@ -10,6 +10,8 @@ import mpmath as mp
 DPS = 60
 #: The largest float, and half the smallest subnormal: beyond these a float result is inf or 0.
 MAX = mp.mpf(1.7976931348623157e308)
+#: Where rounding to nearest overflows: values from MAX up to here round to MAX, not inf.
+OVER = mp.mpf(2) ** 1024 - mp.mpf(2) ** 970
 UNDER = mp.mpf(2) ** -1075
 
 
@@ -52,13 +54,15 @@ def exact(curve, rate: float, stress: bool):
 
 
 def agrees(got: float, want, rtol: float = 1e-12) -> bool:
-    """A float against the exact value: inf beyond the floats, 0 below half the smallest
-    subnormal, and otherwise within ``rtol`` (plus a few subnormal ulps, where a subnormal
-    keeps fewer digits). Within ``rtol`` of half the smallest subnormal, where rounding to 0
+    """A float against the exact value: inf beyond the floats (MAX for the values above it
+    that round to it), 0 below half the smallest subnormal, and otherwise within ``rtol``
+    (plus a few subnormal ulps, where a subnormal keeps fewer digits). Within ``rtol`` of half the smallest subnormal, where rounding to 0
     or to that subnormal hangs on digits the float formula cannot keep (a stress
     5e-324 * (0.5 - 2.6e-43) is 5.2e-43 below the tie), either is right."""
-    if want > MAX:
-        return got == float("inf")
+    if want > MAX:  # inf from OVER on, MAX below it; either within rtol of OVER
+        if want >= OVER * (1 + rtol):
+            return got == float("inf")
+        return got == float(MAX) or (want >= OVER * (1 - rtol) and got == float("inf"))
     if want < UNDER * (1 - rtol):
         return got == 0.0
     return abs(mp.mpf(got) - want) <= rtol * want + 4 * mp.mpf(2) ** -1074

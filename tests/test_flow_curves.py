@@ -292,6 +292,19 @@ def test_regression_a_stress_just_below_the_underflow_tie_may_round_to_the_subno
     assert not flow_reference.agrees(5e-324, flow_reference.UNDER / 2)  # well below: 0 only
 
 
+def test_regression_a_stress_just_above_the_largest_float_rounds_to_it():
+    # Found by the test above: this Cross curve's stress at the largest rate is MAX times
+    # (1 + 1e-40 or so), which rounds to MAX, not to inf; the check asked for inf.
+    curve = solderpaste.load("flow-curve", "cross", zero_shear_viscosity=2.0,
+                             infinite_shear_viscosity=1.175494351e-38, time_constant=1.0,
+                             rate_exponent=5e-324)
+    rate = 1.7976931348623157e308
+    want = flow_reference.exact(curve, rate, True)
+    assert flow_reference.MAX < want < flow_reference.OVER
+    assert curve.shear_stress(rate) == rate
+    assert flow_reference.agrees(curve.shear_stress(rate), want)
+
+
 def test_regression_carreau_that_would_turn_negative_is_refused():
     with pytest.raises(ParameterError, match="power_law_index = 1.5 > 1") as info:
         CarreauCurve(zero_shear_viscosity=1.0, infinite_shear_viscosity=10.0,

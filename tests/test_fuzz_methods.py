@@ -846,10 +846,11 @@ def test_resistance_forces(examples):
         a1, a2, d, u, m = np.broadcast_arrays(*(as_array(a) for a in args))
         out = np.asarray(out)
         assert out.shape == a1.shape
-        assert not np.isnan(out).any() or model.params.get("beyond_max_gap") == "nan"
+        nan_beyond = model.params.get("beyond_max_gap") == "nan"  # NaN there by design
+        assert not np.isnan(out).any() or nan_beyond
         moderate = np.all([(np.abs(x) <= 1e100) & ((np.abs(x) >= 1e-100) | (x == 0))
                            for x in (a1, d, u, m)], axis=0) & (a2 <= 1e100)
-        assert np.all(np.isfinite(out[moderate]))
+        assert np.all(np.isfinite(out[moderate]) | (nan_beyond & np.isnan(out[moderate])))
         if name == "jeffrey-onishi":  # exact at every gap: directed against the velocity
             assert np.all(out[moderate & (u > 0)] >= 0) and np.all(out[moderate & (u < 0)] <= 0)
 
