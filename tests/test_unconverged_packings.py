@@ -162,3 +162,18 @@ def test_the_command_line_prints_the_warning_as_one_line(tmp_path, capsys):
     assert "max_rounds = 2" in lines[0]
     assert "warnings.warn" not in err  # no source line
     assert warnings.showwarning is shown  # put back
+
+
+def test_the_pair_forces_warning_does_not_point_at_a_variable_it_lacks():
+    scene = {"study": "pair-forces", "seed": 3,
+             "models": {"distribution": [{"name": "equal", "radius": "15 um"}],
+                        "relaxation": {**QUICK, "max_rounds": 3},
+                        "resistance": "thesis-asymptote"},
+             # nearly relaxed (a paste cannot be made of an overlapping packing), diluted
+             "parameters": {"n_particles": 100, "tolerance": 1e-5, "seeds": 1,
+                            "solid_fraction": 0.3}}
+    with pytest.warns(RelaxationConvergenceWarning) as record:
+        ds = solderpaste.run(scene)
+    (message,) = [str(w.message) for w in unconverged_warnings(record)]
+    assert "converged" not in ds and "'converged'" not in message
+    assert message.startswith("pair-forces: 1 of 1 packings") and "dispersed" in message

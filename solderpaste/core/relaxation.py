@@ -363,7 +363,8 @@ class RelaxationConvergenceWarning(UserWarning):
     """A relaxation ended above its tolerance (``history.converged`` False): the statistics
     of its packing describe one not yet relaxed. The studies that make packings give this
     warning once per study, with the algorithm's advice
-    (:meth:`RelaxationAlgorithm.unconverged_advice`)."""
+    (:meth:`RelaxationAlgorithm.unconverged_advice`); ``relaxation-comparison``, whose point
+    is how far each algorithm gets, reports it in its ``converged`` variable only."""
 
 
 class HistoryRecorder:

@@ -284,7 +284,9 @@ class PairForcesStudy(Study):
                              progress=progress, description="pastes")
         from solderpaste.studies.packing import warn_unconverged
 
-        warn_unconverged(self.name, [r["verdict"] for r in results])
+        # (its Dataset has no 'converged': the pastes were dispersed from these packings)
+        warn_unconverged(self.name, [r["verdict"] for r in results],
+                         consequence="the pastes were dispersed from them all the same")
         nd, nk, nq = len(choices), edges.size - 1, len(settings["quantiles"])
         data: dict[str, Any] = {}
         dims = ("distribution", "seed")
