@@ -367,3 +367,22 @@ def test_regression_a_shear_thickening_carreau_of_factor_one_is_its_eta_0(curve)
     # ln(1 - n) raised a math domain error at n = 1 (found reviewing the change).
     assert curve.viscosity([0.0, 1.0, 1e300]).tolist() == [1.0, 1.0, 1.0]
     assert curve.shear_stress(2.0) == 2.0
+
+
+@pytest.mark.parametrize("params, rate", [
+    # Found by the mpmath test (hypothesis seed 8): lambda rate = 0.1 * 5e-324 underflows to
+    # 0 and so does ln f = -ln(1 + x), so 1 - f was taken as 0; the exact viscosity is
+    # 100 x / (1 + x) = 4.9e-323 (ten subnormal ulps), and the stress 0 (below the tie).
+    (dict(zero_shear_viscosity=0.0, infinite_shear_viscosity=100.0, time_constant=0.1,
+          power_law_index=0.0, yasuda_exponent=1.0), 5e-324),
+    # 1 - f = (1 - n) ln(1 + x^a) / a below the floats with x^a = 1, found reviewing the fix:
+    # ln(ln 2) is not a ln x = 0 (the value was 5.0e-309 against 3.47e-309).
+    (dict(zero_shear_viscosity=0.0, infinite_shear_viscosity=1.0, time_constant=1.0,
+          power_law_index=0.5, yasuda_exponent=1e308), 1.0),
+])
+def test_regression_a_shear_thickening_carreau_whose_one_minus_f_leaves_the_floats(params, rate):
+    curve = CarreauCurve(**params)
+    assert curve.viscosity(rate) > 0.0
+    for stress in (False, True):
+        got = (curve.shear_stress if stress else curve.viscosity)(rate)
+        assert flow_reference.agrees(got, flow_reference.exact(curve, rate, stress)), got

@@ -485,12 +485,19 @@ class CarreauCurve(FlowCurve):
             rest = -np.expm1(log_f)
             log_rest = np.log(rest)
             # 1 - f below the normal floats: ln(1 - f) = ln(-ln f) = ln(1 - n) + ln(z) - ln(a),
-            # with z = ln(1 + x^a) = x^a there.
-            # (Where ln f is exactly 0 -- lambda rate = 0, or n = 1 -- so is 1 - f.)
-            tiny = ~(_normal(rest) & (rest > 0.0)) & (log_f != 0.0)
+            # z = ln(1 + x^a), and ln z = a ln x where z is below the normal floats. That
+            # holds where ln f itself underflowed to 0 (lambda rate = 0.1 * 5e-324/s: lambda
+            # rate and ln f are 0 in floats, 1 - f is not), so the test is on ln x, not on
+            # ln f: 1 - f is exactly 0 only where lambda rate is (ln x = -inf) or n = 1.
+            # (A huge a makes 1 - f tiny where x^a is not: a = 1e308 at x = 1, z = ln 2.)
+            a = self.yasuda_exponent
+            log_x = _log_product(self.time_constant, rate)[1]
+            tiny = (~(_normal(rest) & (rest > 0.0)) & (log_x > -np.inf)
+                    & (self.power_law_index != 1.0))
             if tiny.any():
-                a = self.yasuda_exponent
-                log_z = a * _log_product(self.time_constant, rate[tiny])[1]
+                a_log_x = a * log_x[tiny]
+                z = np.logaddexp(0.0, a_log_x)
+                log_z = np.where(z >= _TINY, np.log(np.maximum(z, _TINY)), a_log_x)
                 log_rest[tiny] = math.log1p(-self.power_law_index) + log_z - math.log(a)
             return _between(eta_0, eta_inf, rest, log_rest, times)
 
