@@ -1062,12 +1062,14 @@ def test_regression_refused_with_a_named_parameter(case):
     assert word in str(info.value)
 
 
+@pytest.mark.filterwarnings("error::RuntimeWarning")  # (r - mu)/sigma = inf is no overflow
 def test_regression_volume_weighted_mixture_density_at_the_largest_floats_is_zero():
     # Was NaN: r**3 * f(r) = inf * 0 for r = inf and r = 1.8e308 (the density has underflowed).
     out = _mixture_volume().pdf([math.inf, 1.7976931348623157e308])
     np.testing.assert_array_equal(out, [0.0, 0.0])
 
 
+@pytest.mark.filterwarnings("error::RuntimeWarning")
 def test_regression_partial_moment_at_the_largest_float_is_the_whole_moment():
     # Was NaN: the normal's recurrence took r**j * f(r) = inf * 0 at r = 1.8e308.
     d = _mixture_volume()

@@ -182,7 +182,12 @@ class NormalDistribution(SizeDistribution):
         return float(special.log_ndtr(self._mu / self._sigma))
 
     def _z(self, r):
-        return (r - self._mu) / self._sigma
+        import numpy as np
+
+        # A radius near the largest float over a small std is beyond the floats: z = inf is
+        # the right answer for every kernel (a density and tail of 0), not a warning.
+        with np.errstate(over="ignore"):
+            return (r - self._mu) / self._sigma
 
     # -- kernels -----------------------------------------------------------------------------
     def _support(self):
