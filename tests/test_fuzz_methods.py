@@ -573,6 +573,8 @@ def test_distribution_powder_practice(examples):
 
 # == motion =====================================================================================
 MOTIONS = sorted(MODELS["motion"])
+#: Strokes with more turning points than this go no further than turning_points (see below).
+BIG_STROKE = 200_000
 times = st.one_of(st.sampled_from(SPECIAL), st.floats(-1.0, 1.0), st.floats(-1e3, 1e3))
 
 
@@ -623,6 +625,12 @@ def test_motion_strokes(examples):
         assert (err is None) == interval_ok, err
         if err is None:
             assert np.all(np.diff(tp) > 0) and np.all((tp >= a) & (tp <= b))
+            if tp.size > BIG_STROKE:
+                # Allowed up to MAX_TURNING_POINTS (2e7), but seconds per call: a drawn
+                # 27.6 MHz vibration over 0.25 s (1.4e7 turning points) took 2-7 s for each
+                # method below, 18 s in all, near the watchdog on a slower machine. Such
+                # strokes are tested in test_motion (2e5 turning points, and the refusal).
+                return
         pieces, err = call("motion", law.pieces, a, b, names=names)
         if interval_ok and err is not None:
             # The displacement at an end beyond the floats (2 m/s for 1e308 s): refused too.
