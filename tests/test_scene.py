@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
 from solderpaste.core.errors import SceneError
@@ -84,3 +86,27 @@ def test_absurd_sweeps_are_refused_before_any_work_with_an_estimate():
     with pytest.raises(SceneError, match=r"about 1e\+10 grid points"):
         load_scene(scene(parameters={"phi": huge, "phi_m": {"start": 0.55, "stop": 0.6,
                                                             "num": 10**5}}))
+
+
+@pytest.mark.filterwarnings("error::RuntimeWarning")
+@pytest.mark.parametrize("start, stop, num", [
+    (0.0, 1.7976931348623157e308, 13),  # k times the step overflows (found by the scene fuzzer)
+    (-1.7976931348623157e308, 1.7976931348623157e308, 5),  # the span itself does
+    (-1.7976931348623157e308, 1.7976931348623157e308, 1)])
+def test_a_linear_grid_across_the_floats_is_finite_ordered_and_keeps_its_ends(start, stop, num):
+    from solderpaste.core.parameters import Parameter
+    from solderpaste.studies.scene import _grid
+
+    values = _grid({"start": start, "stop": stop, "num": num}, Parameter("x", 0.0, "1", "x"),
+                   "test")
+    assert len(values) == num and all(map(math.isfinite, values))
+    assert values[0] == start and (num == 1 or values[-1] == stop)
+    assert values == sorted(values)
+    if num == 5:
+        assert values[2] == 0.0 and values[1] == -values[3]
+
+
+def test_a_grid_beyond_the_domain_is_refused_by_a_value_it_holds():
+    with pytest.raises(SceneError, match=r"'phi' = -1.79769\d*e\+308 is not allowed"):
+        load_scene(scene(parameters={"phi": {"start": -1.7976931348623157e308,
+                                             "stop": 1.7976931348623157e308, "num": 5}}))

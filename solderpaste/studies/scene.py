@@ -359,7 +359,16 @@ def _grid(table: dict[str, Any], spec: Parameter, owner: str) -> list[float]:
             raise SceneError(f"{owner}: a log grid for {spec.name!r} needs start and stop > 0.")
         values = np.geomspace(start, stop, num)
     else:
-        values = np.linspace(start, stop, num)
+        # numpy's start + k (stop - start)/(num - 1) overflows where the span leaves the
+        # floats (-1e308 to 1e308) or k times the step does (0 to 1.8e308): there the grid is
+        # the convex combination (1 - t) start + t stop, which stays within the bounds.
+        with np.errstate(over="ignore", invalid="ignore"):
+            values = np.linspace(start, stop, num)
+        if not np.all(np.isfinite(values)):
+            t = np.linspace(0.0, 1.0, num)
+            values = np.clip((1.0 - t) * start + t * stop, min(start, stop), max(start, stop))
+            values[0] = start
+            values[-1] = stop if num > 1 else start
     return [float(v) for v in values]
 
 
