@@ -106,6 +106,17 @@ def test_a_linear_grid_across_the_floats_is_finite_ordered_and_keeps_its_ends(st
         assert values[2] == 0.0 and values[1] == -values[3]
 
 
+@pytest.mark.filterwarnings("error::RuntimeWarning")
+def test_a_log_grid_across_the_floats_is_finite_and_keeps_its_ends():
+    from solderpaste.core.parameters import Parameter
+    from solderpaste.studies.scene import _grid
+
+    table = {"start": 5e-324, "stop": 1.7976931348623157e308, "num": 4, "spacing": "log"}
+    values = _grid(table, Parameter("x", 1.0, "1", "x"), "test")
+    assert values[0] == 5e-324 and values[-1] == table["stop"]
+    assert all(map(math.isfinite, values)) and values == sorted(values)
+
+
 def test_a_grid_beyond_the_domain_is_refused_by_a_value_it_holds():
     with pytest.raises(SceneError, match=r"'phi' = -1.79769\d*e\+308 is not allowed"):
         load_scene(scene(parameters={"phi": {"start": -1.7976931348623157e308,

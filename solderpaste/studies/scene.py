@@ -357,7 +357,9 @@ def _grid(table: dict[str, Any], spec: Parameter, owner: str) -> list[float]:
     if spacing == "log":
         if start <= 0 or stop <= 0:
             raise SceneError(f"{owner}: a log grid for {spec.name!r} needs start and stop > 0.")
-        values = np.geomspace(start, stop, num)
+        # From 5e-324 to 1.8e308 numpy's powers overflow on the way, and its values are finite.
+        with np.errstate(over="ignore", under="ignore"):
+            values = np.geomspace(start, stop, num)
     else:
         # numpy's start + k (stop - start)/(num - 1) overflows where the span leaves the
         # floats (-1e308 to 1e308) or k times the step does (0 to 1.8e308): there the grid is
