@@ -464,20 +464,20 @@ class CarreauCurve(FlowCurve):
                 "shear rates. Use power_law_index <= 1 (a shear-thickening curve between the two "
                 "plateaus), or zero_shear_viscosity >= infinite_shear_viscosity.")
 
-    def _log_factor(self, rate):
-        """``ln [1 + (lambda rate)^a]^((n-1)/a)``, from ``ln(lambda rate)``; 0 (a factor of 1)
-        where ``lambda rate = 0`` or ``n = 1``, however small ``a`` is."""
+    def _log_factor(self, log_x):
+        """``ln [1 + (lambda rate)^a]^((n-1)/a)``, from ``log_x = ln(lambda rate)``; 0 (a
+        factor of 1) where ``lambda rate = 0`` or ``n = 1``, however small ``a`` is."""
         a, n = self.yasuda_exponent, self.power_law_index
         if n == 1.0:
-            return np.zeros(np.shape(rate))
-        log_x = _log_product(self.time_constant, rate)[1]
+            return np.zeros(np.shape(log_x))
         with np.errstate(divide="ignore", over="ignore"):
             # (ln(1 + x^a))/a first: (n - 1)/a alone may overflow where the bracket is 0.
             return (n - 1.0) * (np.logaddexp(0.0, a * log_x) / a)
 
     def _viscosity(self, rate, times=None):
         eta_0, eta_inf = self.zero_shear_viscosity, self.infinite_shear_viscosity
-        log_f = self._log_factor(rate)
+        log_x = _log_product(self.time_constant, rate)[1]
+        log_f = self._log_factor(log_x)
         with np.errstate(over="ignore", under="ignore", divide="ignore"):
             if eta_0 >= eta_inf:  # eta_inf + (eta_0 - eta_inf) f
                 return _between(eta_inf, eta_0, np.exp(log_f), log_f, times)
@@ -491,7 +491,6 @@ class CarreauCurve(FlowCurve):
             # ln f: 1 - f is exactly 0 only where lambda rate is (ln x = -inf) or n = 1.
             # (A huge a makes 1 - f tiny where x^a is not: a = 1e308 at x = 1, z = ln 2.)
             a = self.yasuda_exponent
-            log_x = _log_product(self.time_constant, rate)[1]
             tiny = (~(_normal(rest) & (rest > 0.0)) & (log_x > -np.inf)
                     & (self.power_law_index != 1.0))
             if tiny.any():

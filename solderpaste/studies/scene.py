@@ -369,8 +369,7 @@ def _grid(table: dict[str, Any], spec: Parameter, owner: str) -> list[float]:
         if not np.all(np.isfinite(values)):
             t = np.linspace(0.0, 1.0, num)
             values = np.clip((1.0 - t) * start + t * stop, min(start, stop), max(start, stop))
-            values[0] = start
-            values[-1] = stop if num > 1 else start
+            values[0], values[-1] = start, (stop if num > 1 else start)
     return [float(v) for v in values]
 
 
