@@ -386,3 +386,20 @@ def test_regression_a_shear_thickening_carreau_whose_one_minus_f_leaves_the_floa
     for stress in (False, True):
         got = (curve.shear_stress if stress else curve.viscosity)(rate)
         assert flow_reference.agrees(got, flow_reference.exact(curve, rate, stress)), got
+
+
+@pytest.mark.parametrize("curve", [
+    # Found by the mpmath test (hypothesis seed 117): x = lambda rate = 0.98658 rounded, and
+    # x^m with m = 28709 is m times as far off as x (1.0e-12 against the exact 6.07e-169).
+    CrossCurve(zero_shear_viscosity=0.0, infinite_shear_viscosity=1.0,
+               time_constant=9.821718891880378, rate_exponent=28709.0),
+    # the same product inside Carreau's bracket (1 + x^a)^((n - 1)/a)
+    CarreauCurve(zero_shear_viscosity=0.0, infinite_shear_viscosity=1.0,
+                 time_constant=9.821718891880378, power_law_index=0.5, yasuda_exponent=28709.0),
+])
+def test_regression_a_large_exponent_does_not_magnify_the_rounding_of_lambda_rate(curve):
+    rate = 0.10045073642544625
+    for stress in (False, True):
+        got = (curve.shear_stress if stress else curve.viscosity)(rate)
+        want = flow_reference.exact(curve, rate, stress)
+        assert abs(mp.mpf(got) - want) <= 1e-14 * want, (got, float(want))
