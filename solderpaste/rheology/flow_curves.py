@@ -23,8 +23,9 @@ from typing import ClassVar
 
 import numpy as np
 
-from solderpaste.core.flow_curve import FlowCurve
 from solderpaste.core.errors import ParameterError
+from solderpaste.core.floats import two_product_error
+from solderpaste.core.flow_curve import FlowCurve
 from solderpaste.core.parameters import Parameter
 
 __all__ = ["CassonCurve", "HerschelBulkleyCurve", "CrossCurve", "CarreauCurve",
@@ -59,9 +60,8 @@ def _normal(x):
     return (x == 0.0) | ((x >= _TINY) & (x < np.inf))
 
 
-#: Veltkamp's splitting constant 2^27 + 1, and the range of factors and products where the
-#: split and the rounding error of a product stay exact (no overflow, no underflow).
-_SPLIT = 134217729.0
+#: The range of factors and products where two_product_error is exact (no overflow, no
+#: underflow).
 _SPLIT_SAFE = 2.0 ** 995
 _PRODUCT_SAFE = (2.0 ** -900, 2.0 ** 995)
 
@@ -70,31 +70,34 @@ def _product_error(c: float, rate, x):
     """``(c rate - x)/x`` for ``x = fl(c rate)``: the relative rounding error of the product
     (Dekker's two-product, by Veltkamp's split), 0 where a factor or the product is too large
     or too small for the split to be exact. Raised to a power ``m``, ``x`` alone is off by
-    ``m`` times its rounding error (3e-12 at ``m = 28709``); ``x^m exp(m rel)`` is not."""
+    ``m`` times its rounding error (up to 3e-12 at ``m = 28709``); ``x^m exp(m rel)`` is not."""
     rate = np.asarray(rate, dtype=float)
     with np.errstate(over="ignore", under="ignore", invalid="ignore"):
-        ca = _SPLIT * c
-        c_hi = ca - (ca - c)
-        c_lo = c - c_hi
-        ra = _SPLIT * rate
-        r_hi = ra - (ra - rate)
-        r_lo = rate - r_hi
-        err = ((c_hi * r_hi - x) + c_hi * r_lo + c_lo * r_hi) + c_lo * r_lo
+        err = two_product_error(c, rate, x)
         ax = np.abs(x)
         safe = ((abs(c) < _SPLIT_SAFE) & (np.abs(rate) < _SPLIT_SAFE)
                 & (ax >= _PRODUCT_SAFE[0]) & (ax < _PRODUCT_SAFE[1]))
         return np.where(safe, err / np.where(safe, x, 1.0), 0.0)
 
 
-def _log_product(c: float, rate):
-    """``(c rate, ln(c rate), rel)`` for ``c >= 0`` and positive rates: the logarithm of the
-    exact product (its rounding error ``rel``, :func:`_product_error`, added back), and as
-    ``ln c + ln rate`` where the product overflows or underflows (a time constant of 1e7 s at
-    a rate of 1e303/s)."""
+#: Below this exponent the product's rounding, raised to it, costs at most a few ulps, and
+#: :func:`_log_product` leaves it out (it took Cross and Carreau 1.4-1.8 times as long).
+_EXACT_PRODUCT_ABOVE = 2.0
+
+
+def _log_product(c: float, rate, exponent: float = 1.0):
+    """``(c rate, ln(c rate), rel)`` for ``c >= 0`` and positive rates, the product to be
+    raised to ``exponent``: above :data:`_EXACT_PRODUCT_ABOVE` the logarithm is that of the
+    exact product (its rounding error ``rel``, :func:`_product_error`, added back; else
+    ``rel = 0.0``), and it is ``ln c + ln rate`` where the product overflows or underflows (a
+    time constant of 1e7 s at a rate of 1e303/s)."""
     with np.errstate(over="ignore", under="ignore", divide="ignore"):
         x = c * np.asarray(rate, dtype=float)
-        rel = _product_error(c, rate, x)
-        log_x = np.log(x) + rel
+        log_x = np.log(x)
+        rel = 0.0
+        if exponent > _EXACT_PRODUCT_ABOVE:
+            rel = _product_error(c, rate, x)
+            log_x += rel
         if c > 0.0:
             off = ~_normal(x) | (x == 0.0)
             if off.any():
@@ -400,17 +403,21 @@ class CrossCurve(FlowCurve):
         # plateau is lower), with the weights 1/(1 + x^m) and x^m/(1 + x^m) = 1/(1 + x^-m)
         # directly, and from log x (no overflow of x^m) where they leave the normal floats.
         eta_0, eta_inf = self.zero_shear_viscosity, self.infinite_shear_viscosity
-        x, log_x, rel = _log_product(self.time_constant, rate)
+        m = self.rate_exponent
+        x, log_x, rel = _log_product(self.time_constant, rate, m)
         with np.errstate(divide="ignore", over="ignore", under="ignore", invalid="ignore"):
-            m_log_x = self.rate_exponent * log_x
+            m_log_x = m * log_x
             normal = _normal(x) & (x > 0.0)
-            # x^m of the exact product: lambda rate's rounding error, raised to m, is m times
-            # as large in x^m (rel = 0 where lambda rate is exact, and then x^m is pow's).
-            # Where m rel is not small (m > 1e15), x^m is a float only for x within 1e-13
-            # of 1, and it is taken from the logarithm (no 0 * inf).
-            m_rel = self.rate_exponent * rel
-            x_m = np.where(normal, x, np.inf) ** self.rate_exponent * np.exp(m_rel)
-            beyond = ~normal | ~(np.abs(m_rel) < 0.5)  # x^m from its log
+            x_m = np.where(normal, x, np.inf) ** m
+            beyond = ~normal  # lambda rate left the floats (or is 0): x^m from its log
+            if m > _EXACT_PRODUCT_ABOVE:
+                # x^m of the exact product: lambda rate's rounding error, raised to m, is m
+                # times as large in x^m (rel = 0 where lambda rate is exact). Where m rel is
+                # not small (m > 1e15), x^m is a float only for x within 1e-13 of 1, and it
+                # is taken from the logarithm (no 0 * inf).
+                m_rel = m * rel
+                x_m *= np.exp(m_rel)
+                beyond |= ~(np.abs(m_rel) < 0.5)
             x_m[beyond] = np.exp(m_log_x[beyond])
             if eta_0 >= eta_inf:
                 return _between(eta_inf, eta_0, 1.0 / (1.0 + x_m),
@@ -510,7 +517,7 @@ class CarreauCurve(FlowCurve):
 
     def _viscosity(self, rate, times=None):
         eta_0, eta_inf = self.zero_shear_viscosity, self.infinite_shear_viscosity
-        log_x = _log_product(self.time_constant, rate)[1]
+        log_x = _log_product(self.time_constant, rate, self.yasuda_exponent)[1]
         log_f = self._log_factor(log_x)
         with np.errstate(over="ignore", under="ignore", divide="ignore"):
             if eta_0 >= eta_inf:  # eta_inf + (eta_0 - eta_inf) f

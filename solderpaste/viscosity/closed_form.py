@@ -30,6 +30,7 @@ from typing import ClassVar
 import numpy as np
 
 from solderpaste.core.errors import ParameterError
+from solderpaste.core.floats import two_product_error
 from solderpaste.core.parameters import Parameter
 from solderpaste.core.viscosity import ViscosityModel, log1m_ratio, one_minus_ratio
 
@@ -90,10 +91,6 @@ def _cube_root_beta(phi, phi_m):
     return c, beta
 
 
-# Dekker's split of a float64 into two 26-bit halves (2**27 + 1).
-_SPLITTER = 134217729.0
-
-
 def _one_minus_product(k: float, phi):
     """``1 - k*phi`` to full relative accuracy, also as ``k*phi -> 1``.
 
@@ -102,14 +99,7 @@ def _one_minus_product(k: float, phi):
     rounded once.
     """
     p = k * phi
-    kh = k * _SPLITTER
-    kh = kh - (kh - k)
-    kl = k - kh
-    ph = phi * _SPLITTER
-    ph = ph - (ph - phi)
-    pl = phi - ph
-    err = ((kh * ph - p) + kh * pl + kl * ph) + kl * pl
-    return (1.0 - p) - err
+    return (1.0 - p) - two_product_error(k, phi, p)
 
 
 def _log1m_product(k: float, phi):
