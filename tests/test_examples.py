@@ -12,6 +12,7 @@ import xarray as xr
 import solderpaste
 from solderpaste import io
 from solderpaste.core.dataset import strip_timings
+from solderpaste.core.errors import UndefinedStatisticWarning
 from solderpaste.core.relaxation import RelaxationConvergenceWarning
 from solderpaste.plot import save_figures
 
@@ -25,8 +26,9 @@ SCENES = sorted((EXAMPLES / "scenes").glob("*.toml"))
 def test_example_scene_runs_draws_and_round_trips(scene, tmp_path):
     if "farris" in scene.name:
         pytest.importorskip("solderpaste_farris")
-    with warnings.catch_warnings():  # an example shows relaxed packings, not unrelaxed ones
+    with warnings.catch_warnings():  # an example shows relaxed packings, not unrelaxed ones,
         warnings.simplefilter("error", RelaxationConvergenceWarning)
+        warnings.simplefilter("error", UndefinedStatisticWarning)  # nor NaN statistics
         ds = solderpaste.run(scene)
     group = io.save(ds, tmp_path / "a.nc")
     xr.testing.assert_identical(io.open_study(tmp_path / "a.nc", group), ds)

@@ -153,7 +153,9 @@ def test_the_command_line_prints_the_warning_as_one_line(tmp_path, capsys):
                      '[models]\ndistribution = {name = "equal", radius = "15 um"}\n'
                      'relaxation = {name = "relocation", max_rounds = 1, '
                      'first_pass_blocks = 1, blocks_per_round = 1}\n'
-                     '[parameters]\nn_particles = 100\ntolerance = 1e-6\n')
+                     '[parameters]\nn_particles = 100\ntolerance = 1e-6\n'
+                     # (a core region's statistics would be NaN in so small a box, and say so)
+                     '[outputs]\nvariables = ["packing_density", "converged"]\n')
     shown = warnings.showwarning
     assert main(["run", str(scene), "-o", str(tmp_path / "a.nc"), "-q"]) == 0
     err = capsys.readouterr().err

@@ -16,6 +16,7 @@ __all__ = [
     "PluginError",
     "ArchiveError",
     "PluginWarning",
+    "UndefinedStatisticWarning",
     "did_you_mean",
 ]
 
@@ -42,6 +43,13 @@ class ArchiveError(SolderpasteError, OSError):
 
 class PluginWarning(UserWarning):
     """A plugin failed to load or clashed with another; the others still work."""
+
+
+class UndefinedStatisticWarning(UserWarning):
+    """A statistic a study was asked for has no value for its inputs (say, a walled box too
+    small for the core region the statistic is taken over) and is NaN in the Dataset. The
+    studies give it once, from the process the results come together in, saying which
+    statistics, in how many of their results, why, and what to change."""
 
 
 def did_you_mean(word: str, choices: Iterable[str]) -> str:

@@ -23,14 +23,14 @@ import warnings
 from collections.abc import Iterable
 from typing import Any
 
-from solderpaste.core.errors import SceneError
+from solderpaste.core.errors import ParameterError, SceneError
 from solderpaste.core.parameters import Parameter
 from solderpaste.core.study import ModelSlot, Output, Study
 from solderpaste.studies.scene import Scene
 from solderpaste.studies.sweep import map_points
 
 __all__ = ["PackingConvergence", "PackingStudy", "PackingSweep", "convergence_verdict",
-           "joined_advice", "pack_point", "warn_unconverged"]
+           "joined_advice", "pack_point", "warn_undefined", "warn_unconverged"]
 
 AXES = ("x", "y", "z")
 
@@ -169,9 +169,21 @@ def pack_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, Any
         "radius_relative_std": float(np.std(sampled) / np.mean(sampled)),
     }
     want = set(wanted)
+    # (statistics, why): those NaN in the Dataset, said by the parent (see warn_undefined)
+    undefined: list[tuple[str, str]] = []
+    out["undefined"] = undefined
     if want & {"core_packing_density", "wall_density_deficit"}:
-        core = st.core_packing_density(final, margin=settings["core_margin"]) \
-            if _has_core(final, settings["core_margin"]) else math.nan
+        if _has_core(final, settings["core_margin"]):
+            core = st.core_packing_density(final, margin=settings["core_margin"])
+        else:
+            core = math.nan
+            margin = settings["core_margin"]
+            undefined.append((
+                "core_packing_density, wall_density_deficit",
+                f"a box whose smallest side ({min(final.box):.3g} m) is not more than twice "
+                f"core_margin ({margin:g} mean radii, {margin * final.mean_radius:.3g} m) has "
+                "no core region; use more particles, a smaller core_margin or a periodic "
+                "boundary"))
         out["core_packing_density"] = core
         out["wall_density_deficit"] = 0.0 if final.periodic else \
             1.0 - final.packing_density / core
@@ -184,11 +196,22 @@ def pack_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, Any
                                                wall_margin=settings["contact_wall_margin"])
         out["contacts"], out["counted"] = contacts, counted
         out["contact_number"] = float(contacts[counted].mean()) if counted.any() else math.nan
+        if not counted.any():
+            undefined.append((
+                "contact_number",
+                f"no particle lies contact_wall_margin = {settings['contact_wall_margin']:g} "
+                "own radii or more from every wall, and only those are counted (Appendix 1); "
+                "use more particles, a smaller contact_wall_margin or a periodic boundary"))
     if want & {"isotropy_chi2", "isotropy_p_value", "octant_count"}:
         try:
             out["isotropy"] = st.isotropy_test(final, margin=settings["isotropy_margin"])
-        except Exception:  # a box too thin for a central region: no test, NaN
+        except ParameterError:  # a box too thin for a central region, or none in it: NaN
             out["isotropy"] = None
+            undefined.append((
+                "isotropy_chi2, isotropy_p_value",
+                f"the central region, isotropy_margin = {settings['isotropy_margin']:g} mean "
+                "radii inside the walls, is empty or holds no centre; use more particles, a "
+                "smaller isotropy_margin or a periodic boundary"))
     out["wall_time"] = time.perf_counter() - start
     return out
 
@@ -214,6 +237,25 @@ def warn_unconverged(study: str, packings: Iterable[tuple[bool, float, float, st
     warnings.warn(f"{study}: {len(bad)} of {len(rows)} packings ended above their tolerance "
                   f"({how}{consequence})" + (f": {advice}." if advice else "."),
                   RelaxationConvergenceWarning, stacklevel=3)
+
+
+def warn_undefined(study: str, packings: Iterable[Iterable[tuple[str, str]]]) -> None:
+    """One :class:`~solderpaste.core.errors.UndefinedStatisticWarning` for the statistics that
+    are NaN in some of a study's packings, if any: which, in how many, why (the first
+    packing's reason) and what to change. ``packings``: the ``undefined`` list of each
+    :func:`pack_point` result. Given by the parent process, as :func:`warn_unconverged` is."""
+    from solderpaste.core.errors import UndefinedStatisticWarning
+
+    rows = [list(row) for row in packings]
+    seen: dict[str, list] = {}
+    for row in rows:
+        for names, why in row:
+            seen.setdefault(names, [0, why])[0] += 1
+    if not seen:
+        return
+    said = "; ".join(f"{names} NaN in {count} of {len(rows)} packings: {why}"
+                     for names, (count, why) in seen.items())
+    warnings.warn(f"{study}: {said}.", UndefinedStatisticWarning, stacklevel=3)
 
 
 def joined_advice(packings: Iterable[tuple[bool, float, float, str]]) -> str:
@@ -362,6 +404,7 @@ class PackingStudy(Study):
         (res,) = map_points(pack_point, [(dist, relax, n, settings, wanted, progress)],
                             executor=executor, seed=scene.seed, progress=False)
         warn_unconverged(self.name, [convergence_verdict(res)])
+        warn_undefined(self.name, [res["undefined"]])
         state, hist = res["state"], res["history"]
         o = self.output
         data: dict[str, Any] = {}
@@ -535,6 +578,7 @@ class PackingSweep(Study):
         results = map_points(pack_point, tasks, executor=executor, seed=scene.seed,
                              progress=progress, description="packings")
         warn_unconverged(self.name, [convergence_verdict(res) for res in results])
+        warn_undefined(self.name, [res["undefined"] for res in results])
         shape = (len(choices), *[len(v) for v, _ in sweep_dims.values()], len(n_values),
                  n_seeds)
         scalars = [v for v in ("packing_density", "powder_packing_density",
@@ -602,7 +646,8 @@ def convergence_point(dist, relax, n_particles: int, tolerances, settings, wante
                     "wall_time": res["wall_time"],
                     "relaxation_time": hist.wall_time,
                     "sweeps": hist.sweeps, "final_mean_overlap": hist.final_mean_overlap,
-                    "converged": int(hist.converged), "verdict": convergence_verdict(res)})
+                    "converged": int(hist.converged), "verdict": convergence_verdict(res),
+                    "undefined": res["undefined"]})
     return out
 
 
@@ -670,6 +715,7 @@ class PackingConvergence(Study):
         results = map_points(convergence_point, tasks, executor=executor, seed=scene.seed,
                              progress=progress, description="convergence")
         warn_unconverged(self.name, [row["verdict"] for rows in results for row in rows])
+        warn_undefined(self.name, [row["undefined"] for rows in results for row in rows])
         shape = (len(n_values), len(tolerances), n_seeds)
         keys = ("packing_density", "contact_number", "wall_time", "relaxation_time", "sweeps",
                 "final_mean_overlap", "converged")

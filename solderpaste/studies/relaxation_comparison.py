@@ -62,7 +62,8 @@ def comparison_point(dist, algorithms, n_particles: int, tolerances, settings, w
                 "final_mean_overlap": hist.final_mean_overlap,
                 "final_max_overlap": hist.final_max_overlap,
                 "wall_time": time.perf_counter() - start,
-                "sweeps": hist.sweeps, "converged": int(hist.converged)})
+                "sweeps": hist.sweeps, "converged": int(hist.converged),
+                "undefined": res["undefined"]})
         rows.append(per_tol)
     return rows
 
@@ -152,6 +153,10 @@ class RelaxationComparison(Study):
                   want_z) for d in dists for _ in range(n_seeds)]
         results = map_points(comparison_point, tasks, executor=executor, seed=scene.seed,
                              progress=progress, description="packings")
+        from solderpaste.studies.packing import warn_undefined
+
+        warn_undefined(self.name, [row["undefined"] for rows in results for per_tol in rows
+                                   for row in per_tol])
         shape = (len(dists), len(relaxes), len(tolerances), n_seeds)
         arr = {k: np.full(shape, np.nan) for k in _SCALARS}
         for t, rows in enumerate(results):
