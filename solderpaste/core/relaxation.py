@@ -58,7 +58,7 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = [
     "BOUNDARIES", "DEFAULT_INITIAL_DENSITY", "DEFAULT_TOLERANCE", "NOMINAL_CONTACTS",
     "HistoryRecorder", "PackingState", "RelaxationAlgorithm", "RelaxationConvergenceWarning",
-    "RelaxationHistory", "check_box_fits", "generate_collective",
+    "RelaxationHistory", "RelaxationStartWarning", "check_box_fits", "generate_collective",
 ]
 
 #: The boundaries a packing box may have.
@@ -367,6 +367,15 @@ class RelaxationConvergenceWarning(UserWarning):
     is how far each algorithm gets, reports it in its ``converged`` variable only."""
 
 
+class RelaxationStartWarning(UserWarning):
+    """A relaxation's start, not the relaxation, set the density of its packing: the thesis'
+    relocation only moves particles apart, so from an initial packing at or below the density
+    the powder packs to it needs no expansion and keeps the initial density (thesis 5.3.2:
+    the initial density should be higher than the maximum packing density). The studies
+    that make packings give this warning once per study, with the algorithm's words
+    (:meth:`RelaxationAlgorithm.start_advice`)."""
+
+
 class HistoryRecorder:
     """Collects the per-sweep history and drives the progress bar of one relaxation.
 
@@ -481,6 +490,12 @@ class RelaxationAlgorithm(Model):
                     "tolerance")
         return ("loosen the tolerance, or give the algorithm more work (see the parameters "
                 f"of relaxation {self.name!r} in the scene reference)")
+
+    def start_advice(self, history: RelaxationHistory) -> str:
+        """Where the start, not the relaxation, set the packing that ended as ``history``
+        did: a clause for :class:`RelaxationStartWarning` saying so and what to change, or
+        ``''``. Algorithms that compact their packing themselves have nothing to say."""
+        return ""
 
     # -- public API (template method) --------------------------------------------------------
     def relax(self, state: PackingState, rng: np.random.Generator, *,

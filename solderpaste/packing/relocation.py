@@ -333,6 +333,20 @@ class RelocationAlgorithm(RelaxationAlgorithm):
                 f'relaxation = {{name = "relocation", max_rounds = {2 * rounds}}}) or loosen '
                 "the tolerance")
 
+    def start_advice(self, history) -> str:
+        """A packing whose checks passed without one expansion kept the box it started in:
+        the relocation only moves particles apart, so its density is the start's, and 'grow'
+        enlarged loose particles (in one packing of 500 equal spheres from an initial density
+        of 0.4, 234 of them, by up to 1.5 times in radius; from 0.8, 139, by up to 1.1). The
+        thesis starts above the maximum packing density (5.3.2; at 0.8)."""
+        if not history.converged or history.counters.get("expansions", 1) > 0:
+            return ""
+        return ("passed their overlap check without expanding the box once: the relocation "
+                "only moves particles apart, so they keep the density they started at, and "
+                "'grow' enlarged their loose particles (thesis 5.3.2: the initial density "
+                "should be higher than the maximum packing density); raise initial_density "
+                "(0.8 in the thesis)")
+
     def _relax(self, state: PackingState, rng, *, tolerance: float,
                recorder: HistoryRecorder) -> PackingState:
         import numpy as np

@@ -34,7 +34,8 @@ from solderpaste.core.study import ModelSlot, Output, Study
 from solderpaste.studies.packing import (_BOUNDARY, _MAX_SWEEPS, _RHO0, _SEEDS, _SHAPE, _TOL,
                                          AXES, _attrs_of, _model_attrs, _settings,
                                          check_packing_size, convergence_verdict,
-                                         joined_advice, pack_point, warn_unconverged)
+                                         joined_advice, pack_point, warn_starts,
+                                         warn_unconverged)
 from solderpaste.studies.scene import Scene
 from solderpaste.studies.sweep import map_points
 
@@ -64,7 +65,7 @@ def packing_point(dist, relax, n_particles: int, settings: dict[str, Any], *, se
         _MEMO.move_to_end(key)
         return _MEMO[key]
     res = pack_point(dist, relax, n_particles, settings, (), seed=seed)
-    out = {k: res[k] for k in ("state", "history", "sampled", "wall_time", "advice")}
+    out = {k: res[k] for k in ("state", "history", "sampled", "wall_time", "advice", "start")}
     if n_particles <= MEMO_MAX_N:
         _MEMO[key] = out
         while len(_MEMO) > MEMO_SIZE:
@@ -118,6 +119,7 @@ def _check_unconverged(converged, labels, policy: str, study: str, verdicts=()):
     what = "left out of" if policy == "exclude" else "used in"
     warn_unconverged(study, verdicts, consequence=f"those of {', '.join(map(repr, bad))} were "
                      f"{what} the statistics, unconverged = {policy!r}")
+    warn_starts(study, [v[4] for v in verdicts])
     return conv if policy == "exclude" else np.ones_like(conv)
 
 
@@ -189,7 +191,7 @@ def microstructure_point(dist, relax, n_particles: int, settings: dict[str, Any]
         packed = {"state": options["state"], "converged": options["converged"],
                   "sampled": options["state"].radii,
                   # a stored packing says whether it converged, not by how much
-                  "verdict": (bool(options["converged"]), math.nan, math.nan, "")}
+                  "verdict": (bool(options["converged"]), math.nan, math.nan, "", "")}
     else:
         res = packing_point(dist, relax, n_particles, settings, seed=seed)
         packed = {"state": res["state"], "converged": bool(res["history"].converged),

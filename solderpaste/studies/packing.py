@@ -30,7 +30,8 @@ from solderpaste.studies.scene import Scene
 from solderpaste.studies.sweep import map_points
 
 __all__ = ["PackingConvergence", "PackingStudy", "PackingSweep", "convergence_verdict",
-           "joined_advice", "pack_point", "warn_undefined", "warn_unconverged"]
+           "joined_advice", "pack_point", "warn_starts", "warn_undefined",
+           "warn_unconverged"]
 
 AXES = ("x", "y", "z")
 
@@ -164,6 +165,8 @@ def pack_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, Any
         # what to change, where it ended above its tolerance (said by the parent: see
         # warn_unconverged)
         "advice": "" if history.converged else algorithm.unconverged_advice(history),
+        # where the start set the density (said by the parent: see warn_starts)
+        "start": algorithm.start_advice(history),
         "packing_density": final.packing_density,
         "powder_packing_density": st.powder_packing_density(sampled, final),
         "radius_relative_std": float(np.std(sampled) / np.mean(sampled)),
@@ -216,7 +219,7 @@ def pack_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, Any
     return out
 
 
-def warn_unconverged(study: str, packings: Iterable[tuple[bool, float, float, str]], *,
+def warn_unconverged(study: str, packings: Iterable[tuple], *,
                      consequence: str = "'converged' is 0 for them in the Dataset") -> None:
     """One :class:`~solderpaste.core.relaxation.RelaxationConvergenceWarning` for the packings
     of a study that ended above their tolerance, if any: how many, the worst, what it means
@@ -258,17 +261,35 @@ def warn_undefined(study: str, packings: Iterable[Iterable[tuple[str, str]]]) ->
     warnings.warn(f"{study}: {said}.", UndefinedStatisticWarning, stacklevel=3)
 
 
-def joined_advice(packings: Iterable[tuple[bool, float, float, str]]) -> str:
+def warn_starts(study: str, advices: Iterable[str]) -> None:
+    """One :class:`~solderpaste.core.relaxation.RelaxationStartWarning` for the packings of a
+    study whose start set their density, if any: how many, and each distinct
+    :meth:`~solderpaste.core.relaxation.RelaxationAlgorithm.start_advice` once. ``advices``:
+    the ``start`` of each :func:`pack_point` result. Given by the parent process, as
+    :func:`warn_unconverged` is."""
+    from solderpaste.core.relaxation import RelaxationStartWarning
+
+    rows = list(advices)
+    said = [a for a in rows if a]
+    if said:
+        warnings.warn(f"{study}: {len(said)} of {len(rows)} packings "
+                      + "; ".join(dict.fromkeys(said)) + ".", RelaxationStartWarning,
+                      stacklevel=3)
+
+
+def joined_advice(packings: Iterable[tuple]) -> str:
     """What the relaxations of the unconverged ``packings`` (:func:`convergence_verdict`) say
     to change, each distinct advice once ('' if none)."""
     return "; ".join(dict.fromkeys(r[3] for r in packings if not r[0] and r[3]))
 
 
-def convergence_verdict(res: dict[str, Any]) -> tuple[bool, float, float, str]:
+def convergence_verdict(res: dict[str, Any]) -> tuple[bool, float, float, str, str]:
     """A :func:`pack_point` result as :func:`warn_unconverged` takes it: ``(converged, final
-    mean relative overlap, tolerance, what to change)``."""
+    mean relative overlap, tolerance, what to change, what the start set)`` (the last for
+    :func:`warn_starts`)."""
     hist = res["history"]
-    return bool(hist.converged), hist.final_mean_overlap, hist.tolerance, res["advice"]
+    return (bool(hist.converged), hist.final_mean_overlap, hist.tolerance, res["advice"],
+            res.get("start", ""))
 
 
 def _has_core(state, margin: float) -> bool:
@@ -405,6 +426,7 @@ class PackingStudy(Study):
                             executor=executor, seed=scene.seed, progress=False)
         warn_unconverged(self.name, [convergence_verdict(res)])
         warn_undefined(self.name, [res["undefined"]])
+        warn_starts(self.name, [res["start"]])
         state, hist = res["state"], res["history"]
         o = self.output
         data: dict[str, Any] = {}
@@ -579,6 +601,7 @@ class PackingSweep(Study):
                              progress=progress, description="packings")
         warn_unconverged(self.name, [convergence_verdict(res) for res in results])
         warn_undefined(self.name, [res["undefined"] for res in results])
+        warn_starts(self.name, [res["start"] for res in results])
         shape = (len(choices), *[len(v) for v, _ in sweep_dims.values()], len(n_values),
                  n_seeds)
         scalars = [v for v in ("packing_density", "powder_packing_density",
@@ -647,7 +670,7 @@ def convergence_point(dist, relax, n_particles: int, tolerances, settings, wante
                     "relaxation_time": hist.wall_time,
                     "sweeps": hist.sweeps, "final_mean_overlap": hist.final_mean_overlap,
                     "converged": int(hist.converged), "verdict": convergence_verdict(res),
-                    "undefined": res["undefined"]})
+                    "undefined": res["undefined"], "start": res["start"]})
     return out
 
 
@@ -716,6 +739,7 @@ class PackingConvergence(Study):
                              progress=progress, description="convergence")
         warn_unconverged(self.name, [row["verdict"] for rows in results for row in rows])
         warn_undefined(self.name, [row["undefined"] for rows in results for row in rows])
+        warn_starts(self.name, [row["start"] for rows in results for row in rows])
         shape = (len(n_values), len(tolerances), n_seeds)
         keys = ("packing_density", "contact_number", "wall_time", "relaxation_time", "sweeps",
                 "final_mean_overlap", "converged")

@@ -282,11 +282,12 @@ class PairForcesStudy(Study):
                  for c in choices for k in range(n_seeds)]
         results = map_points(paste_point, tasks, executor=executor, seed=scene.seed,
                              progress=progress, description="pastes")
-        from solderpaste.studies.packing import warn_unconverged
+        from solderpaste.studies.packing import warn_starts, warn_unconverged
 
         # (its Dataset has no 'converged': the pastes were dispersed from these packings)
         warn_unconverged(self.name, [r["verdict"] for r in results],
                          consequence="the pastes were dispersed from them all the same")
+        warn_starts(self.name, [r["verdict"][4] for r in results])
         nd, nk, nq = len(choices), edges.size - 1, len(settings["quantiles"])
         data: dict[str, Any] = {}
         dims = ("distribution", "seed")

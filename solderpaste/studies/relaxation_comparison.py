@@ -63,7 +63,7 @@ def comparison_point(dist, algorithms, n_particles: int, tolerances, settings, w
                 "final_max_overlap": hist.final_max_overlap,
                 "wall_time": time.perf_counter() - start,
                 "sweeps": hist.sweeps, "converged": int(hist.converged),
-                "undefined": res["undefined"]})
+                "undefined": res["undefined"], "start": res["start"]})
         rows.append(per_tol)
     return rows
 
@@ -153,10 +153,11 @@ class RelaxationComparison(Study):
                   want_z) for d in dists for _ in range(n_seeds)]
         results = map_points(comparison_point, tasks, executor=executor, seed=scene.seed,
                              progress=progress, description="packings")
-        from solderpaste.studies.packing import warn_undefined
+        from solderpaste.studies.packing import warn_starts, warn_undefined
 
-        warn_undefined(self.name, [row["undefined"] for rows in results for per_tol in rows
-                                   for row in per_tol])
+        rows = [row for per_point in results for per_tol in per_point for row in per_tol]
+        warn_undefined(self.name, [row["undefined"] for row in rows])
+        warn_starts(self.name, [row["start"] for row in rows])
         shape = (len(dists), len(relaxes), len(tolerances), n_seeds)
         arr = {k: np.full(shape, np.nan) for k in _SCALARS}
         for t, rows in enumerate(results):
