@@ -646,11 +646,17 @@ def test_motion_strokes(examples):
             assert np.all((ts >= a) & (ts <= b)) and np.all(np.diff(ts) >= 0)
             assert np.all(np.abs(directions) == 1) and np.all(np.diff(directions) != 0)
             # The instants are exact to a few ulps of t: S(t) to a few ulps times the speed.
-            speed = abs(law.minimum_velocity()) + 2 * np.pi * law.params.get("frequency", 0.0) \
-                * law.params.get("amplitude", 0.0) + law.speed
             # (the root finder's tolerance is a few ulps of the bracket, within [t0, t1]).
+            frequency = law.params.get("frequency", 0.0)
+            amplitude = law.params.get("amplitude", 0.0)
             with np.errstate(over="ignore"):
-                atol = 16 * speed * np.spacing(max(abs(a), abs(b), 1e-300))
+                # A factor of 0 gives no term: 2 pi f overflows to inf for f ~ 1e308, and the
+                # spacing of the largest float is inf, so inf * 0 made the bound NaN, with a
+                # RuntimeWarning (hypothesis seeds 119 and 137, a stroke at rest ending there).
+                vibration = 2 * np.pi * frequency * amplitude if frequency and amplitude \
+                    else 0.0
+                speed = abs(law.minimum_velocity()) + vibration + law.speed
+                atol = 16 * speed * np.spacing(max(abs(a), abs(b), 1e-300)) if speed else 0.0
             assert np.all(np.abs(law.displacement(ts) - x) <= atol + 1e-12 * abs(x))
         counted, err = call("motion", law.crossing_counts, unwrap(positions), a, b,
                             names=names + ("position",))
