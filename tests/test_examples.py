@@ -13,7 +13,7 @@ import solderpaste
 from solderpaste import io
 from solderpaste.core.dataset import strip_timings
 from solderpaste.core.errors import UndefinedStatisticWarning
-from solderpaste.core.relaxation import RelaxationConvergenceWarning
+from solderpaste.core.relaxation import RelaxationConvergenceWarning, RelaxationStartWarning
 from solderpaste.plot import save_figures
 
 from cf_check import cf_problems
@@ -28,7 +28,8 @@ def test_example_scene_runs_draws_and_round_trips(scene, tmp_path):
         pytest.importorskip("solderpaste_farris")
     with warnings.catch_warnings():  # an example shows relaxed packings, not unrelaxed ones,
         warnings.simplefilter("error", RelaxationConvergenceWarning)
-        warnings.simplefilter("error", UndefinedStatisticWarning)  # nor NaN statistics
+        warnings.simplefilter("error", UndefinedStatisticWarning)  # nor NaN statistics,
+        warnings.simplefilter("error", RelaxationStartWarning)  # nor packings left as started
         ds = solderpaste.run(scene)
     group = io.save(ds, tmp_path / "a.nc")
     xr.testing.assert_identical(io.open_study(tmp_path / "a.nc", group), ds)

@@ -52,13 +52,22 @@ def test_the_relocation_says_when_its_start_set_the_density(density, loose):
         assert advice == ""
 
 
+def test_a_tolerance_above_the_start_s_overlaps_is_said_too():
+    # from the thesis' 0.8, the first check passes at a tolerance of 0.5: the density is 0.8
+    with pytest.warns(RelaxationStartWarning) as record:
+        ds = solderpaste.run(scene(0.8, tolerance=0.5))
+    (message,) = start_warnings(record)
+    assert "tighten the tolerance" in message
+    assert float(ds["powder_packing_density"]) == pytest.approx(0.8, rel=1e-9)
+
+
 def test_the_packing_study_warns_once_and_the_thesis_start_does_not():
     with pytest.warns(RelaxationStartWarning) as record:
         ds = solderpaste.run(scene(0.3))
     (message,) = start_warnings(record)
     assert message.startswith("packing: 1 of 1 packings passed their overlap check without "
                               "expanding the box once")
-    assert "raise initial_density (0.8 in the thesis)" in message
+    assert "raise initial_density (0.8 in the thesis) or tighten the tolerance" in message
     assert float(ds["powder_packing_density"]) == pytest.approx(0.3, rel=1e-9)
     with warnings.catch_warnings():
         warnings.simplefilter("error", RelaxationStartWarning)

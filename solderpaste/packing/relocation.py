@@ -334,18 +334,20 @@ class RelocationAlgorithm(RelaxationAlgorithm):
                 "the tolerance")
 
     def start_advice(self, history) -> str:
-        """A packing whose checks passed without one expansion kept the box it started in:
+        """A packing whose checks passed without one expansion kept the box it started in
+        (a loose start, or a tolerance above the start's overlaps):
         the relocation only moves particles apart, so its density is the start's, and 'grow'
         enlarged loose particles (in one packing of 500 equal spheres from an initial density
         of 0.4, 234 of them, by up to 1.5 times in radius; from 0.8, 139, by up to 1.1). The
         thesis starts above the maximum packing density (5.3.2; at 0.8)."""
         if not history.converged or history.counters.get("expansions", 1) > 0:
             return ""
-        return ("passed their overlap check without expanding the box once: the relocation "
-                "only moves particles apart, so they keep the density they started at, and "
-                "'grow' enlarged their loose particles (thesis 5.3.2: the initial density "
-                "should be higher than the maximum packing density); raise initial_density "
-                "(0.8 in the thesis)")
+        return ("passed their overlap check without expanding the box once, so they keep the "
+                "density they started at: the relocation only moves particles apart, and packs "
+                "only from a start denser than the powder packs to at the tolerance (thesis "
+                "5.3.2: the initial density should be higher than the maximum packing "
+                "density), while 'grow' enlarged their loose particles; raise initial_density "
+                "(0.8 in the thesis) or tighten the tolerance")
 
     def _relax(self, state: PackingState, rng, *, tolerance: float,
                recorder: HistoryRecorder) -> PackingState:
