@@ -127,13 +127,16 @@ def test_the_studies_of_the_powder_chain_say_it_too(study, extra):
     assert message.startswith(f"{study}: 1 of 1 packings passed their overlap check")
 
 
-def test_warn_starts_says_each_advice_once():
+def test_warn_starts_says_each_advice_once_from_the_verdicts():
     with pytest.warns(RelaxationStartWarning) as record:
-        warn_starts("some-study", ["said so", "", "said so"])
+        warn_starts("some-study", [(True, 0.0, 1e-4, "", "said so"), (True, 0.0, 1e-4, "", ""),
+                                   (True, 0.0, 1e-4, "", "said so")])
     assert start_warnings(record) == ["some-study: 2 of 3 packings said so."]
     with warnings.catch_warnings():
         warnings.simplefilter("error", RelaxationStartWarning)
-        warn_starts("some-study", ["", ""])
+        warn_starts("some-study", [(True, 0.0, 1e-4, "", "")] * 2)
+        # a stored packing's verdict says nothing of its start
+        warn_starts("some-study", [(True, float("nan"), float("nan"), "")])
         warn_starts("some-study", [])
 
 

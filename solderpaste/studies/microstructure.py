@@ -119,7 +119,7 @@ def _check_unconverged(converged, labels, policy: str, study: str, verdicts=()):
     what = "left out of" if policy == "exclude" else "used in"
     warn_unconverged(study, verdicts, consequence=f"those of {', '.join(map(repr, bad))} were "
                      f"{what} the statistics, unconverged = {policy!r}")
-    warn_starts(study, [v[4] for v in verdicts])
+    warn_starts(study, verdicts)
     return conv if policy == "exclude" else np.ones_like(conv)
 
 

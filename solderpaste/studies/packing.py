@@ -261,15 +261,15 @@ def warn_undefined(study: str, packings: Iterable[Iterable[tuple[str, str]]]) ->
     warnings.warn(f"{study}: {said}.", UndefinedStatisticWarning, stacklevel=3)
 
 
-def warn_starts(study: str, advices: Iterable[str]) -> None:
+def warn_starts(study: str, packings: Iterable[tuple]) -> None:
     """One :class:`~solderpaste.core.relaxation.RelaxationStartWarning` for the packings of a
     study whose start set their density, if any: how many, and each distinct
-    :meth:`~solderpaste.core.relaxation.RelaxationAlgorithm.start_advice` once. ``advices``:
-    the ``start`` of each :func:`pack_point` result. Given by the parent process, as
-    :func:`warn_unconverged` is."""
+    :meth:`~solderpaste.core.relaxation.RelaxationAlgorithm.start_advice` once. ``packings``:
+    the :func:`convergence_verdict` of each (a stored packing's says nothing). Given by the
+    parent process, as :func:`warn_unconverged` is."""
     from solderpaste.core.relaxation import RelaxationStartWarning
 
-    rows = list(advices)
+    rows = [r[4] if len(r) > 4 else "" for r in packings]
     said = [a for a in rows if a]
     if said:
         warnings.warn(f"{study}: {len(said)} of {len(rows)} packings "
@@ -426,7 +426,7 @@ class PackingStudy(Study):
                             executor=executor, seed=scene.seed, progress=False)
         warn_unconverged(self.name, [convergence_verdict(res)])
         warn_undefined(self.name, [res["undefined"]])
-        warn_starts(self.name, [res["start"]])
+        warn_starts(self.name, [convergence_verdict(res)])
         state, hist = res["state"], res["history"]
         o = self.output
         data: dict[str, Any] = {}
@@ -601,7 +601,7 @@ class PackingSweep(Study):
                              progress=progress, description="packings")
         warn_unconverged(self.name, [convergence_verdict(res) for res in results])
         warn_undefined(self.name, [res["undefined"] for res in results])
-        warn_starts(self.name, [res["start"] for res in results])
+        warn_starts(self.name, [convergence_verdict(res) for res in results])
         shape = (len(choices), *[len(v) for v, _ in sweep_dims.values()], len(n_values),
                  n_seeds)
         scalars = [v for v in ("packing_density", "powder_packing_density",
@@ -670,7 +670,7 @@ def convergence_point(dist, relax, n_particles: int, tolerances, settings, wante
                     "relaxation_time": hist.wall_time,
                     "sweeps": hist.sweeps, "final_mean_overlap": hist.final_mean_overlap,
                     "converged": int(hist.converged), "verdict": convergence_verdict(res),
-                    "undefined": res["undefined"], "start": res["start"]})
+                    "undefined": res["undefined"]})
     return out
 
 
@@ -739,7 +739,7 @@ class PackingConvergence(Study):
                              progress=progress, description="convergence")
         warn_unconverged(self.name, [row["verdict"] for rows in results for row in rows])
         warn_undefined(self.name, [row["undefined"] for rows in results for row in rows])
-        warn_starts(self.name, [row["start"] for rows in results for row in rows])
+        warn_starts(self.name, [row["verdict"] for rows in results for row in rows])
         shape = (len(n_values), len(tolerances), n_seeds)
         keys = ("packing_density", "contact_number", "wall_time", "relaxation_time", "sweeps",
                 "final_mean_overlap", "converged")

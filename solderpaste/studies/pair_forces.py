@@ -287,7 +287,7 @@ class PairForcesStudy(Study):
         # (its Dataset has no 'converged': the pastes were dispersed from these packings)
         warn_unconverged(self.name, [r["verdict"] for r in results],
                          consequence="the pastes were dispersed from them all the same")
-        warn_starts(self.name, [r["verdict"][4] for r in results])
+        warn_starts(self.name, [r["verdict"] for r in results])
         nd, nk, nq = len(choices), edges.size - 1, len(settings["quantiles"])
         data: dict[str, Any] = {}
         dims = ("distribution", "seed")

@@ -45,7 +45,7 @@ def comparison_point(dist, algorithms, n_particles: int, tolerances, settings, w
                      *, seed=None) -> list[list[dict[str, Any]]]:
     """One (powder, seed) point: every algorithm relaxes the same initial packing (the stream
     restarts from ``seed`` for each algorithm and tolerance) to every tolerance."""
-    from solderpaste.studies.packing import pack_point
+    from solderpaste.studies.packing import convergence_verdict, pack_point
 
     wanted = ("contact_number",) if want_contacts else ()
     rows = []
@@ -63,7 +63,7 @@ def comparison_point(dist, algorithms, n_particles: int, tolerances, settings, w
                 "final_max_overlap": hist.final_max_overlap,
                 "wall_time": time.perf_counter() - start,
                 "sweeps": hist.sweeps, "converged": int(hist.converged),
-                "undefined": res["undefined"], "start": res["start"]})
+                "undefined": res["undefined"], "verdict": convergence_verdict(res)})
         rows.append(per_tol)
     return rows
 
@@ -157,7 +157,7 @@ class RelaxationComparison(Study):
 
         rows = [row for per_point in results for per_tol in per_point for row in per_tol]
         warn_undefined(self.name, [row["undefined"] for row in rows])
-        warn_starts(self.name, [row["start"] for row in rows])
+        warn_starts(self.name, [row["verdict"] for row in rows])
         shape = (len(dists), len(relaxes), len(tolerances), n_seeds)
         arr = {k: np.full(shape, np.nan) for k in _SCALARS}
         for t, rows in enumerate(results):
