@@ -12,7 +12,8 @@ import xarray as xr
 import solderpaste
 from solderpaste import io
 from solderpaste.core.dataset import strip_timings
-from solderpaste.core.errors import ParameterError, SceneError, SolderpasteError
+from solderpaste.core.errors import (ParameterError, SceneError, SolderpasteError,
+                                     UndefinedStatisticWarning)
 from solderpaste.packing import statistics
 from solderpaste.studies.packing import PackingStudy
 
@@ -84,7 +85,9 @@ def test_the_aperture_box_has_the_aperture_proportions():
 
 
 def test_a_box_too_thin_for_a_core_gives_nan_core_density():
-    ds = solderpaste.run(packing_scene(box_shape=[1.0, 1.0, 0.3], n_particles=300))
+    with pytest.warns(UndefinedStatisticWarning, match="core_packing_density, "
+                      "wall_density_deficit NaN in 1 of 1 packings"):
+        ds = solderpaste.run(packing_scene(box_shape=[1.0, 1.0, 0.3], n_particles=300))
     assert np.isnan(float(ds["core_packing_density"]))
     assert np.isfinite(float(ds["packing_density"]))
 

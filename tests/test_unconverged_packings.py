@@ -13,7 +13,8 @@ import pytest
 import solderpaste
 from solderpaste.cli import main
 from solderpaste.core.errors import SceneError
-from solderpaste.core.relaxation import RelaxationConvergenceWarning, generate_collective
+from solderpaste.core.relaxation import (RelaxationConvergenceWarning, RelaxationStartWarning,
+                                         generate_collective)
 from solderpaste.studies.packing import warn_unconverged
 
 #: A quick relaxation for tests: the thesis' algorithm with fewer sweeps per round.
@@ -120,11 +121,14 @@ def test_the_sweep_and_convergence_studies_count_their_packings():
                        "relaxation": ONE_ROUND},
             "parameters": {"n_particles": [100], "tolerance": [0.5, 1e-6], "seeds": 2},
             "outputs": {"variables": ["packing_density", "converged"]}}
-    with pytest.warns(RelaxationConvergenceWarning) as record:
+    with pytest.warns((RelaxationConvergenceWarning, RelaxationStartWarning)) as record:
         ds = solderpaste.run(conv)
     (message,) = [str(w.message) for w in unconverged_warnings(record)]
     # the loose tolerance is met, the tight one is not
     assert message.startswith("packing-convergence: 2 of 4 packings")
+    # ... and met at the first check, so those two keep their start's density, and say so
+    (start,) = [str(w.message) for w in record if w.category is RelaxationStartWarning]
+    assert start.startswith("packing-convergence: 2 of 4 packings passed their overlap check")
     # (sel's own 'tolerance' keyword would shadow the dimension)
     assert ds["converged"].sel({"tolerance": 0.5}).all()
     assert not ds["converged"].sel({"tolerance": 1e-6}).any()
