@@ -41,8 +41,9 @@ _N = Parameter("n_particles", 3000, "1", "number of particles (3000 in the thesi
 _BOUNDARY = Parameter("boundary", "walls", "", "'walls': the thesis' container; 'periodic': "
                       "bulk, without walls", kind="str", choices=("walls", "periodic"))
 _RHO0 = Parameter("initial_density", 0.8, "1", "initial packing density of the collective "
-                  "generation (5.18; 0.8 in the thesis)", low=0.0, high=1.0,
-                  low_inclusive=False)
+                  "generation (5.18; 0.8 in the thesis, which asks for more than the "
+                  "powder's maximum packing density: the relocation only moves particles "
+                  "apart)", low=0.0, high=1.0, low_inclusive=False)
 _TOL = Parameter("tolerance", 1e-4, "1", "threshold d-epsilon on the mean relative overlap "
                  "(1e-4 in the thesis, 5.3.2 B)", low=0.0, high=1.0, low_inclusive=False)
 _SHAPE = Parameter("box_shape", (1.0, 1.0, 1.0), "1", "proportions L:W:H of the box (a cube in "
