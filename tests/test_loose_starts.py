@@ -135,8 +135,6 @@ def test_warn_starts_says_each_advice_once_from_the_verdicts():
     with warnings.catch_warnings():
         warnings.simplefilter("error", RelaxationStartWarning)
         warn_starts("some-study", [(True, 0.0, 1e-4, "", "")] * 2)
-        # a stored packing's verdict says nothing of its start
-        warn_starts("some-study", [(True, float("nan"), float("nan"), "")])
         warn_starts("some-study", [])
 
 

@@ -85,7 +85,7 @@ def test_warn_unconverged_counts_names_the_worst_and_each_advice_once():
 def test_a_stored_packing_that_does_not_say_by_how_much_is_still_counted():
     # a packing read from an archive knows whether it converged, not its overlap
     with pytest.warns(RelaxationConvergenceWarning) as record:
-        warn_unconverged("microstructure", [(False, math.nan, math.nan, "")],
+        warn_unconverged("microstructure", [(False, math.nan, math.nan, "", "")],
                          consequence="it was used")
     (message,) = [str(w.message) for w in unconverged_warnings(record)]
     assert message == ("microstructure: 1 of 1 packings ended above their tolerance "

@@ -190,7 +190,8 @@ def microstructure_point(dist, relax, n_particles: int, settings: dict[str, Any]
     if "state" in options:  # from an archive
         packed = {"state": options["state"], "converged": options["converged"],
                   "sampled": options["state"].radii,
-                  # a stored packing says whether it converged, not by how much
+                  # a stored packing says whether it converged, not by how much, nor
+                  # whether its start set its density
                   "verdict": (bool(options["converged"]), math.nan, math.nan, "", "")}
     else:
         res = packing_point(dist, relax, n_particles, settings, seed=seed)

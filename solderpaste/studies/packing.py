@@ -266,11 +266,11 @@ def warn_starts(study: str, packings: Iterable[tuple]) -> None:
     """One :class:`~solderpaste.core.relaxation.RelaxationStartWarning` for the packings of a
     study whose start set their density, if any: how many, and each distinct
     :meth:`~solderpaste.core.relaxation.RelaxationAlgorithm.start_advice` once. ``packings``:
-    the :func:`convergence_verdict` of each (a stored packing's says nothing). Given by the
-    parent process, as :func:`warn_unconverged` is."""
+    the :func:`convergence_verdict` of each. Given by the parent process, as
+    :func:`warn_unconverged` is."""
     from solderpaste.core.relaxation import RelaxationStartWarning
 
-    rows = [r[4] if len(r) > 4 else "" for r in packings]
+    rows = [r[4] for r in packings]
     said = [a for a in rows if a]
     if said:
         warnings.warn(f"{study}: {len(said)} of {len(rows)} packings "
@@ -290,7 +290,7 @@ def convergence_verdict(res: dict[str, Any]) -> tuple[bool, float, float, str, s
     :func:`warn_starts`)."""
     hist = res["history"]
     return (bool(hist.converged), hist.final_mean_overlap, hist.tolerance, res["advice"],
-            res.get("start", ""))
+            res["start"])
 
 
 def _has_core(state, margin: float) -> bool:
@@ -425,9 +425,10 @@ class PackingStudy(Study):
         # One point: its own relaxation shows the progress bar (map_points' bar needs two).
         (res,) = map_points(pack_point, [(dist, relax, n, settings, wanted, progress)],
                             executor=executor, seed=scene.seed, progress=False)
-        warn_unconverged(self.name, [convergence_verdict(res)])
+        verdicts = [convergence_verdict(res)]
+        warn_unconverged(self.name, verdicts)
         warn_undefined(self.name, [res["undefined"]])
-        warn_starts(self.name, [convergence_verdict(res)])
+        warn_starts(self.name, verdicts)
         state, hist = res["state"], res["history"]
         o = self.output
         data: dict[str, Any] = {}
@@ -600,9 +601,10 @@ class PackingSweep(Study):
                         where.append((ci, *index, ni, k))
         results = map_points(pack_point, tasks, executor=executor, seed=scene.seed,
                              progress=progress, description="packings")
-        warn_unconverged(self.name, [convergence_verdict(res) for res in results])
+        verdicts = [convergence_verdict(res) for res in results]
+        warn_unconverged(self.name, verdicts)
         warn_undefined(self.name, [res["undefined"] for res in results])
-        warn_starts(self.name, [convergence_verdict(res) for res in results])
+        warn_starts(self.name, verdicts)
         shape = (len(choices), *[len(v) for v, _ in sweep_dims.values()], len(n_values),
                  n_seeds)
         scalars = [v for v in ("packing_density", "powder_packing_density",
@@ -738,9 +740,10 @@ class PackingConvergence(Study):
                  for n in n_values for _ in range(n_seeds)]
         results = map_points(convergence_point, tasks, executor=executor, seed=scene.seed,
                              progress=progress, description="convergence")
-        warn_unconverged(self.name, [row["verdict"] for rows in results for row in rows])
-        warn_undefined(self.name, [row["undefined"] for rows in results for row in rows])
-        warn_starts(self.name, [row["verdict"] for rows in results for row in rows])
+        packings = [row for rows in results for row in rows]
+        warn_unconverged(self.name, [row["verdict"] for row in packings])
+        warn_undefined(self.name, [row["undefined"] for row in packings])
+        warn_starts(self.name, [row["verdict"] for row in packings])
         shape = (len(n_values), len(tolerances), n_seeds)
         keys = ("packing_density", "contact_number", "wall_time", "relaxation_time", "sweeps",
                 "final_mean_overlap", "converged")

@@ -155,9 +155,9 @@ class RelaxationComparison(Study):
                              progress=progress, description="packings")
         from solderpaste.studies.packing import warn_starts, warn_undefined
 
-        rows = [row for per_point in results for per_tol in per_point for row in per_tol]
-        warn_undefined(self.name, [row["undefined"] for row in rows])
-        warn_starts(self.name, [row["verdict"] for row in rows])
+        packings = [row for per_point in results for per_tol in per_point for row in per_tol]
+        warn_undefined(self.name, [row["undefined"] for row in packings])
+        warn_starts(self.name, [row["verdict"] for row in packings])
         shape = (len(dists), len(relaxes), len(tolerances), n_seeds)
         arr = {k: np.full(shape, np.nan) for k in _SCALARS}
         for t, rows in enumerate(results):
