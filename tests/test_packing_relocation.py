@@ -382,6 +382,24 @@ def test_the_thesis_default_schedule_relaxes_equal_spheres_below_the_tolerance()
     assert np.all(np.diff(history.elapsed_time) >= 0)
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("tolerance, low, high", [(1e-4, 24, 38), (5e-4, 13, 21)])
+def test_the_thesis_schedule_expands_more_often_than_the_thesis_says(tolerance, low, high):
+    """5.3.2 C: from 0.8, "after ten to twelve expansions the overlap free random packing can
+    be achieved". Appendix 1's schedule and factor, read here, expand 3000 equal spheres 29-32
+    times to the text's 1e-4 and 16-17 times to the program's 5e-4 (seeds 1-3; 17 from the
+    program's 0.85): no reading of the thesis gives its twelve (docs/packing.rst). The late
+    rounds near 1e-4 each grow the box by about 4e-5 and lower the overlap by a few percent."""
+    rng = np.random.default_rng(1)
+    state = generate_collective(np.full(3000, 1e-5), rng)
+    final, history = RelocationAlgorithm().relax(state, rng, tolerance=tolerance)
+    assert history.converged
+    assert 12 < low <= history.counters["expansions"] <= high
+    # Every round but the passing one expands, and so may each of the six settling rounds.
+    assert history.counters["rounds"] - 1 <= history.counters["expansions"] \
+        <= history.counters["rounds"] - 1 + 6
+
+
 def test_max_sweeps_stops_the_relaxation():
     rng = np.random.default_rng(1)
     state = generate_collective(np.ones(100), rng)
