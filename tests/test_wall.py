@@ -59,9 +59,28 @@ def test_normal_resistance_near_contact_is_cox_and_brenners():
     constant = wall.normal_resistance_exact(gaps) - 1 / gaps - np.log(1 / gaps) / 5
     assert abs(constant[-1] - wall.COX_BRENNER_CONSTANT) < 1e-4
     assert np.all(np.diff(np.abs(constant - wall.COX_BRENNER_CONSTANT)) < 0)
-    # below 1e-5 the near-contact form is used; it joins the series to 5e-10
-    assert wall.normal_resistance_exact(1.0001e-5) == pytest.approx(
-        wall.normal_resistance_near(1.0001e-5), rel=5e-10)
+    # the printed form is within 1.6e-5 eps of the series: 1.7e-11 relative at 1e-6
+    assert wall.normal_resistance_near(1e-6) == pytest.approx(brenner_mpmath(1e-6), rel=2e-11)
+
+
+@pytest.mark.parametrize("eps, rel", [(3e-7, 1e-15), (3e-6, 1e-15), (1e-5, 1e-15),
+                                      (5e-5, 2e-14), (1.99e-4, 1e-12), (2.01e-4, 1e-12)])
+def test_exact_normal_resistance_near_contact_is_the_series_to_rounding(eps, rel):
+    # Below 2e-4 the exact path is the series' own near-contact expansion, with its constant
+    # 0.9712799 (Cox & Brenner print 0.971264) and the terms eps ln(1/eps)/21 + 0.167017 eps;
+    # it meets the float64 series at 2e-4 within 1e-12 on either side.
+    assert wall.normal_resistance_exact(eps) == pytest.approx(brenner_mpmath(eps), rel=rel)
+
+
+def test_the_series_constant_is_cox_and_brenners_corrected():
+    # F* - 1/eps - (1/5) ln(1/eps) - eps ln(1/eps)/21 of the exact series (mpmath) tends to
+    # BRENNER_CONTACT_CONSTANT + 0.167017 eps; Cox & Brenner's 0.971264 is 1.6e-5 below it
+    for eps in (1e-5, 3e-6):
+        rest = brenner_mpmath(eps, dps=40) - 1 / eps - math.log(1 / eps) / 5
+        rest -= eps * math.log(1 / eps) / 21 + 0.16701700399 * eps
+        assert rest == pytest.approx(wall.BRENNER_CONTACT_CONSTANT, abs=1e-9)
+    assert wall.BRENNER_CONTACT_CONSTANT - wall.COX_BRENNER_CONSTANT == pytest.approx(
+        1.6e-5, abs=1e-6)
 
 
 def test_normal_resistance_far_away_is_lorentzs_reflection():

@@ -13,7 +13,10 @@ Normal to the wall, Brenner's (1961) exact bispherical solution
     \\qquad \\cosh\\alpha = 1 + \\epsilon,
 
 and its near-contact form (Cox & Brenner 1967)
-``F* = 1/epsilon + (1/5) ln(1/epsilon) + 0.971264``.
+``F* = 1/epsilon + (1/5) ln(1/epsilon) + 0.971264``. The constant of Brenner's series itself
+is 0.9712799 (:data:`BRENNER_CONTACT_CONSTANT`, computed from it in mpmath), 1.6e-5 above
+the printed one; the exact path continues the series below ``epsilon = 2e-4`` with it and the
+next two terms, ``epsilon ln(1/epsilon)/21 + 0.167017 epsilon``.
 
 Parallel to the wall (translation without rotation), Goldman, Cox & Brenner (1967) from
 O'Neill's (1964) exact solution:
@@ -56,13 +59,26 @@ from solderpaste.core.resistance import (
 )
 
 __all__ = [
-    "COX_BRENNER_CONSTANT", "GOLDMAN_COX_BRENNER_CONSTANT", "SphereWall", "THESIS_WALL_CONSTANT",
+    "BRENNER_CONTACT_CONSTANT", "COX_BRENNER_CONSTANT", "GOLDMAN_COX_BRENNER_CONSTANT",
+    "SphereWall", "THESIS_WALL_CONSTANT",
     "normal_resistance_exact", "normal_resistance_near", "parallel_resistance_far",
     "parallel_resistance_near",
 ]
 
 #: O(1) constant of the normal resistance near contact (Cox & Brenner 1967).
 COX_BRENNER_CONSTANT = 0.971264
+#: The same constant of Brenner's exact series: ``F* - 1/epsilon - (1/5) ln(1/epsilon)`` as
+#: ``epsilon -> 0``, from the series in 40-digit mpmath at ``epsilon = 3e-7 ... 1e-5`` fitted
+#: with the next terms below (stable to 1e-11 between fits on different gaps). Cox & Brenner
+#: printed 0.971264: 1.6e-5 lower, a relative error of 1.6e-5 epsilon in ``F*``.
+BRENNER_CONTACT_CONSTANT = 0.971279931036
+#: The next two terms of the near-contact expansion of Brenner's series, ``a epsilon
+#: ln(1/epsilon) + b epsilon``: ``a = 1/21`` (the fit gives 0.0476193), ``b`` fitted with it.
+_BRENNER_NEXT = (1.0 / 21.0, 0.16701700399)
+#: Below this ``epsilon`` the exact path uses the near-contact expansion: its relative error
+#: against mpmath, 6e-13 at 2e-4, 8e-14 at 1e-4 and 1e-16 at 1e-5, is there below the float64
+#: series' (whose early terms cancel to ``O(alpha^2)``: 3e-12 at 1e-4).
+_EXPANSION_BELOW = 2e-4
 #: O(1) constant of the parallel (translational) resistance near contact (GCB 1967).
 GOLDMAN_COX_BRENNER_CONSTANT = 0.9588
 
@@ -82,9 +98,11 @@ def normal_resistance_exact(gap_ratio, *, rtol: float = 1e-13):
     ``q = exp(-alpha)`` and ``expm1`` instead of the hyperbolic functions, every factor at
     most 1: nothing overflows at large ``n`` or large gaps, and the far field is Lorentz's
     ``1 + 9/(8 (1 + epsilon))`` to full precision. The early terms cancel to ``O(alpha^2)``, so in float64
-    the sum loses accuracy as the gap closes (3e-10 relative at ``epsilon = 1e-5``, tested
-    against mpmath); below ``1e-5`` the near-contact form, whose relative error
-    ``0.08 epsilon^2 ln(1/epsilon)`` is smaller there, is used instead.
+    the sum loses accuracy as the gap closes (1e-10 relative at ``epsilon = 3e-5``, tested
+    against mpmath); below ``2e-4`` the series' near-contact expansion
+    ``1/epsilon + (1/5) ln(1/epsilon) + 0.9712799 + epsilon ln(1/epsilon)/21 + 0.167017
+    epsilon`` (:data:`BRENNER_CONTACT_CONSTANT`), whose relative error is 6e-13 at ``2e-4``
+    and falls as ``epsilon^3 ln^2(1/epsilon)`` (1e-16 at ``1e-5``), is used instead.
 
     Parameters
     ----------
@@ -106,8 +124,12 @@ def normal_resistance_exact(gap_ratio, *, rtol: float = 1e-13):
                            allow_inf=True)
     flat = np.atleast_1d(eps).astype(float).ravel()
     out = np.ones_like(flat)                               # epsilon = inf: Stokes' drag
-    near = flat < 1e-5
-    out[near] = normal_resistance_near(flat[near])
+    near = flat < _EXPANSION_BELOW
+    e = flat[near]
+    log_inv = -np.log(e)
+    a, b = _BRENNER_NEXT
+    out[near] = 1.0 / e + (0.2 * log_inv + BRENNER_CONTACT_CONSTANT
+                           + e * (a * log_inv + b))
     series = ~near & np.isfinite(flat)
     if series.any():
         e = flat[series]
@@ -146,7 +168,9 @@ def normal_resistance_exact(gap_ratio, *, rtol: float = 1e-13):
 
 def normal_resistance_near(gap_ratio):
     """Cox & Brenner's (1967) near-contact normal resistance ``F*`` [1]:
-    ``1/epsilon + (1/5) ln(1/epsilon) + 0.971264``."""
+    ``1/epsilon + (1/5) ln(1/epsilon) + 0.971264``, as they print it (its relative error,
+    ``1.6e-5 epsilon`` from the constant, is 1.7e-11 at ``epsilon = 1e-6``;
+    :func:`normal_resistance_exact` is exact at every gap)."""
     import numpy as np
 
     eps = checked_quantity(gap_ratio, "gap_ratio", "normal_resistance_near", "1")
