@@ -46,8 +46,8 @@ def test_lubrication_accuracy_is_the_models_against_the_exact_function():
     thesis_model = thesis.ThesisAsymptote()
     got = ds["squeeze_relative_error"].sel(model="thesis (6.21), (6.23)", gap=0.1,
                                            size_ratio=1.0)
-    assert float(got) == pytest.approx(thesis_model.squeeze(0.1, 1.0) / jo.X11A(0.1, 1.0) - 1,
-                                       rel=1e-9)
+    exact = jo.X11A(0.1, 1.0, terms=160)  # the scene's reference_terms
+    assert float(got) == pytest.approx(thesis_model.squeeze(0.1, 1.0) / exact - 1, rel=1e-9)
     assert float(got) == pytest.approx(-0.380, abs=1e-3)     # "about 40 % low"
     # each order of Jeffrey & Onishi's near-contact form helps at xi = 1e-3
     errors = [abs(float(ds["shear_relative_error"].sel(model=m, gap=1e-3, size_ratio=0.25)))

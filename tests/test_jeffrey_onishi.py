@@ -96,7 +96,20 @@ def test_far_field_coefficients_tend_to_the_lubrication_coefficients(function, l
 @pytest.mark.parametrize("xi", [1e-5, 1e-4, 1e-3, 0.01, 0.05, 0.1, 0.5, 2.0, 10.0])
 def test_equal_spheres_match_the_exact_bispherical_solutions(xi):
     x11, _ = bispherical_equal_spheres(xi)
-    assert X11A(xi, 1.0) == pytest.approx(x11, rel=5e-7)
+    assert X11A(xi, 1.0) == pytest.approx(x11, rel=2e-8)  # 240 terms (2.2e-7 with 160)
+
+
+@pytest.mark.parametrize("lam", [0.005, 0.05, 1.0, 13.0, 16.0, 20.0])
+def test_the_default_terms_converge_to_rtol_over_the_declared_size_ratios(lam):
+    # 160 terms gave estimates up to 1.9e-4 at lam = 16 (a false alarm: the error was 4e-5),
+    # so the default model warned inside its own range; 240 stay below 8.6e-5 up to lam = 20.
+    model = solderpaste.load("resistance", "jeffrey-onishi")
+    xi = np.logspace(-6, 1, 57)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SeriesConvergenceWarning)
+        for which in ("squeeze", "shear"):
+            value = getattr(model, which)(xi, lam)
+            assert np.all(model.error_estimate(xi, lam, which=which) <= 1e-4 * value)
 
 
 def test_x12a_far_field_matches_the_bispherical_solutions():

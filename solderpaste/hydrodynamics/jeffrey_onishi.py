@@ -28,16 +28,21 @@ near-contact form ``g1/xi + g2 ln(1/xi) + A11X + g3 xi ln(1/xi)`` with the const
 ``A11X = 1 - g1/4 - g3 + sum d`` computed from the series, as Jeffrey & Onishi do, not typed in.
 
 The numbers ``P`` are computed once per process in float64 by a vectorised reading of the
-recurrence (:func:`coefficient_table`, 0.1 s for 160 terms, 2 s for 400) and checked in the
-tests against the same recurrence in exact rational arithmetic
+recurrence (:func:`coefficient_table`, 0.1-1 s for the default 240 terms, 2 s for 400) and
+checked in the tests against the same recurrence in exact rational arithmetic
 (:func:`exact_coefficients`). Every evaluation checks its own convergence: the estimate
 (:func:`resistance`) is the largest change of the remainder over the last 3/8 of the terms.
 
-With 160 terms (the default) the error against the exact bispherical solutions for equal
-spheres (Stimson & Jeffery 1926, Brenner 1961) is below 1e-7 relative at every gap; for size
-ratios up to 20 the convergence estimate stays below 1e-4 relative. Beyond ``lam ~ 20``
-the small sphere sees the large one as a wall and the series needs ``terms >> lam``: use the
-``sphere-wall`` model there.
+With 240 terms (the default) the error against the exact bispherical solutions for equal
+spheres (Stimson & Jeffery 1926, Brenner 1961) is below 2e-8 relative at every gap from
+``1e-6`` to ``10`` (2.2e-7 with 160), and the convergence estimate stays below the default
+``rtol`` of 1e-4 for size ratios from 0.005 to 20 at every gap (8.6e-5 at ``lam = 20``;
+with 160 terms it passed 1e-4 from ``lam ~ 13``). The series needs ``terms >> max(lam,
+1/lam)``: beyond ``lam = 20`` the small sphere sees the large one as a wall (use the
+``sphere-wall`` model there), and below ``lam ~ 0.003`` the near-contact tail of a vanishing
+partner is not summed to ``rtol`` (``Y11A``'s estimate is 2e-4 at ``lam = 1e-3`` and 4e-4 at
+``1e-6``, ``xi = 1e-6``, where the value, 0.9993, even dips below Stokes' drag of 1 by about
+as much): the estimate says so, and the default ``unconverged = "warn"`` warns.
 
 References
 ----------
@@ -73,7 +78,7 @@ __all__ = [
 
 #: The resistance functions provided, by Jeffrey & Onishi's names.
 FUNCTIONS = ("X11A", "Y11A")
-DEFAULT_TERMS = 160
+DEFAULT_TERMS = 240
 MAX_TERMS = 400
 _REFERENCES = (
     "D. J. Jeffrey and Y. Onishi, J. Fluid Mech. 139, 261-290 (1984)",

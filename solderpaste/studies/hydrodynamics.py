@@ -148,7 +148,7 @@ class LubricationAccuracy(Study):
     model_options = (_LABEL,)
     parameters = (
         _GAP, _SIZE_RATIO,
-        Parameter("reference_terms", 200, "1", "terms of the exact jeffrey-onishi reference",
+        Parameter("reference_terms", 400, "1", "terms of the exact jeffrey-onishi reference",
                   kind="int", low=8, high=400),
         Parameter("repeats", 3, "1", "timing repeats (the best is kept)", kind="int", low=1,
                   high=100),
@@ -269,7 +269,7 @@ class ResistanceWorkPrecision(Study):
         Parameter("gap", {"start": 1e-4, "stop": 2.0, "num": 40, "spacing": "log"}, "1",
                   "scaled gaps xi over which the largest error is taken", low=0.0,
                   low_inclusive=False),
-        Parameter("reference_terms", 240, "1", "terms of the reference", kind="int", low=8,
+        Parameter("reference_terms", 400, "1", "terms of the reference", kind="int", low=8,
                   high=400),
         Parameter("repeats", 3, "1", "timing repeats (the best is kept)", kind="int", low=1,
                   high=100),
