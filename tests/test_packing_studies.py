@@ -154,6 +154,20 @@ def test_convergence_errors_are_against_the_tightest_tolerance(tmp_path):
     round_trip(ds, tmp_path)
 
 
+def test_the_number_error_is_against_the_largest_n_in_any_order():
+    scene = {"study": "packing-convergence", "seed": 4,
+             "models": {"distribution": "equal", "relaxation": QUICK},
+             "parameters": {"n_particles": [120, 60], "tolerance": 1e-2, "seeds": 2}}
+    ds = solderpaste.run(scene)
+    assert ds["n_particles"].values.tolist() == [120, 60]  # the scene's order is kept
+    err = ds["density_number_error"].isel(tolerance=0)
+    mean = ds["packing_density"].isel(tolerance=0).mean("seed")
+    assert float(err.sel(n_particles=120)) == 0.0
+    assert float(err.sel(n_particles=60)) == pytest.approx(
+        abs(float(mean.sel(n_particles=60) - mean.sel(n_particles=120))), rel=1e-12)
+    assert float(err.sel(n_particles=60)) > 0
+
+
 # -- refusals---------------------------------------------------------------------------------------
 @pytest.mark.parametrize("parameters, match", [
     ({"n_particles": 1}, "n_particles"),

@@ -773,8 +773,9 @@ class PackingConvergence(Study):
                                               _attrs_of(self.output("density_standard_error")))
         if scene.wants("density_number_error"):
             mean = rho.mean(axis=2)
+            largest = int(np.argmax(n_values))  # the scene's order, not necessarily rising
             data["density_number_error"] = (("n_particles", "tolerance"),
-                                            np.abs(mean - mean[-1:, :]),
+                                            np.abs(mean - mean[largest:largest + 1, :]),
                                             _attrs_of(self.output("density_number_error")))
         coords = {
             "n_particles": ("n_particles", np.asarray(n_values, dtype=np.int64),
