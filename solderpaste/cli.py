@@ -32,7 +32,8 @@ def _parser() -> argparse.ArgumentParser:
     ls = sub.add_parser("list", help="list installed models and studies")
     ls.add_argument("kind", nargs="?", help="only this kind (viscosity, study, distribution, ...)")
     ls.add_argument("-v", "--verbose", action="store_true",
-                    help="also show each entry's import target and entry point")
+                    help="also show each entry's import target, entry point and parameters "
+                    "(default with units, allowed range or choices, meaning)")
 
     run = sub.add_parser("run", help="run a scene and add its Dataset to an archive")
     run.add_argument("scene", help="scene TOML file")
@@ -127,8 +128,64 @@ def _list(args) -> int:
         origin = f"[{e.distribution} {e.version}]"
         print(f"  {e.name:<{width}}  {e.summary}  {origin}")
         if args.verbose:
-            print(f"  {'':<{width}}  {e.target} (entry point {e.plugin!r})")
+            indent = " " * (width + 4)
+            print(f"{indent}{e.target} (entry point {e.plugin!r})")
+            for line in _parameter_lines(e):
+                print(f"{indent}  {line}")
     return 0
+
+
+def _parameter_lines(entry) -> list[str]:
+    """One line per declared parameter of ``entry``'s class, in columns: ``name = default
+    [units]``, the allowed range or choices where the declaration has them, the meaning.
+    A plugin that cannot be imported gets one line saying why (the others are still listed)."""
+    try:
+        cls = entry.load_class()
+    except SolderpasteError as exc:
+        return [f"(its parameters cannot be shown: {exc})"]
+    parameters = tuple(getattr(cls, "parameters", ()))
+    if not parameters:
+        return ["(no parameters)"]
+    rows = [(p.name, _default_text(p), _allowed_text(p), p.description) for p in parameters]
+    widths = [max(len(row[i]) for row in rows) for i in range(3)]
+    lines = []
+    for name, default, allowed, description in rows:
+        text = f"{name:<{widths[0]}} = {default:<{widths[1]}}"
+        if widths[2]:
+            text += f"  {allowed:<{widths[2]}}"
+        lines.append(f"{text}  {description}".rstrip())
+    return lines
+
+
+def _default_text(p) -> str:
+    """A parameter's default as a scene would write it, with its SI unit."""
+    value = p.default
+    if value is None:
+        return "unset"
+    if isinstance(value, bool):
+        text = "true" if value else "false"
+    elif isinstance(value, dict):  # a {start, stop, num} grid
+        text = "{" + ", ".join(f"{k} = {v!r}" for k, v in value.items()) + "}"
+    elif isinstance(value, (list, tuple)):
+        text = "[" + ", ".join(repr(v) for v in value) + "]"
+    else:
+        text = repr(value)
+    if p.units not in ("", "1") and p.kind in ("float", "floats", "int"):
+        text += f" {p.units}"
+    return text
+
+
+def _allowed_text(p) -> str:
+    """The choices or the range a parameter declares, or "" where it declares none."""
+    if p.choices:
+        return "one of " + ", ".join(repr(c) for c in p.choices)
+    if p.low is None and p.high is None:
+        return ""
+    left = "[" if p.low is not None and p.low_inclusive else "("
+    right = "]" if p.high is not None and p.high_inclusive else ")"
+    low = "-inf" if p.low is None else f"{p.low:g}"
+    high = "inf" if p.high is None else f"{p.high:g}"
+    return f"in {left}{low}, {high}{right}"
 
 
 def _run(args) -> int:
@@ -136,6 +193,7 @@ def _run(args) -> int:
     from solderpaste.studies.scene import load_scene
     from solderpaste.studies.sweep import open_executor
 
+    _check_plot_folder(args.plot)
     scene = load_scene(args.scene)  # everything validated before any work starts
     if args.stream and not args.output:
         from solderpaste.core.errors import ParameterError
@@ -161,6 +219,31 @@ def _run(args) -> int:
                 if not args.quiet:
                     print(f"wrote {path}")
         return _failed_points_status(ds)
+
+
+def _check_plot_folder(plot_dir: str | None) -> None:
+    """Refuse ``--plot DIR`` before any work starts where DIR cannot become a folder of
+    figures: it, or the nearest of its parents that exists, is a file, or that parent is a
+    folder this user cannot write into. A missing DIR is fine (it is created)."""
+    if plot_dir is None:
+        return
+    import os
+
+    from solderpaste.core.errors import ParameterError
+
+    folder = Path(plot_dir)
+    for path in (folder, *folder.parents):
+        if not (path.exists() or path.is_symlink()):
+            continue
+        if not path.is_dir():
+            where = "" if path == folder else f" cannot be a folder: {str(path)!r}"
+            raise ParameterError(
+                f"--plot {plot_dir!r}{where} is a file, not a folder; give --plot the path of "
+                "a folder for the figures (it is created if missing), or move the file away.")
+        if not os.access(path, os.W_OK | os.X_OK):
+            raise ParameterError(f"--plot {plot_dir!r}: the folder {str(path)!r} cannot be "
+                                 "written into; give --plot a folder you can write to.")
+        return
 
 
 #: Exit status of a run in which some sweep points failed (the rest were computed and kept).
@@ -296,6 +379,7 @@ def _demo(args) -> int:
     from solderpaste.studies.runner import run_scene
     from solderpaste.studies.scene import load_scene
 
+    _check_plot_folder(args.plot)
     text = resources.files("solderpaste.scenes").joinpath(DEMO_SCENE).read_text(encoding="utf-8")
     scene = load_scene(text)
     ds = run_scene(scene, progress=not args.quiet)

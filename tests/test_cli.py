@@ -131,3 +131,44 @@ def test_a_run_with_failed_points_keeps_the_rest_and_exits_3(tmp_path, capsys):
     assert "1 sweep point(s) failed" in capsys.readouterr().err
     ds = io.open_study(out)
     assert "outside the domain" in str(ds["point_error"].sel(model="sengun").values)
+
+
+def test_list_verbose_shows_each_models_parameters(capsys):
+    assert main(["list", "relaxation", "--verbose"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    (grow,) = [line for line in lines if line.split()[:1] == ["grow_divisor"]]
+    # name = default, the declared range, the meaning; indented under its model
+    assert grow.split()[:4] == ["grow_divisor", "=", "4.2", "in"] and "(0, inf)" in grow
+    assert "Appendix 1: 4.2" in grow and grow.startswith(" " * 6)
+    (gaps,) = [line for line in lines if line.split()[:1] == ["grow_gaps"]]
+    assert "= 'clip'" in gaps and "one of 'clip', 'appendix'" in gaps
+    relocation = next(i for i, line in enumerate(lines) if line.split()[:1] == ["relocation"])
+    assert relocation < lines.index(grow)
+
+
+def test_list_verbose_of_every_kind_gives_defaults_with_their_units(capsys):
+    assert main(["list", "--verbose"]) == 0
+    out = capsys.readouterr().out
+    assert "speed" in out and "= 0.02 m/s" in out  # motion 'constant'
+    assert "viscosity:" in out and "intrinsic_viscosity" in out and "study:" in out
+
+
+def test_run_with_plot_on_a_file_is_refused_before_any_work(tmp_path, capsys, monkeypatch):
+    import solderpaste.studies.runner
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("the run started")
+
+    monkeypatch.setattr(solderpaste.studies.runner, "run_scene", no_work)
+    afile = tmp_path / "afile"
+    afile.write_text("not a folder")
+    out = tmp_path / "r.nc"
+    for plot in (afile, afile / "figures"):
+        assert main(["run", str(EXAMPLES / "figure_6_7.toml"), "-o", str(out), "--plot",
+                     str(plot), "--quiet"]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("solderpaste: error: --plot") and err.count("\n") == 1
+        assert "is a file, not a folder; give --plot the path of a folder" in err
+    assert afile.read_text() == "not a folder" and not out.exists()
+    assert main(["demo", "-o", str(out), "--plot", str(afile), "-q"]) == 2
+    assert "is a file, not a folder" in capsys.readouterr().err

@@ -121,3 +121,45 @@ def test_a_grid_beyond_the_domain_is_refused_by_a_value_it_holds():
     with pytest.raises(SceneError, match=r"'phi' = -1.79769\d*e\+308 is not allowed"):
         load_scene(scene(parameters={"phi": {"start": -1.7976931348623157e308,
                                              "stop": 1.7976931348623157e308, "num": 5}}))
+
+
+def packing_sweep(**distribution):
+    return {"study": "packing-sweep",
+            "models": {"distribution": {"name": "normal", "mean": "15 um", **distribution}},
+            "parameters": {"n_particles": [200], "seeds": 1, "tolerance": 1e-2,
+                           "boundary": "periodic"}}
+
+
+@pytest.mark.parametrize("raw, match", [
+    # found by the audit: both packings ran, the second landed in the first one's slot
+    (packing_sweep(std=["1 um", "1 um"]),
+     r"distribution model 'normal': parameter 'std' lists the value 1e-06 m more than once: "
+     r"items 1 \('1 um'\) and 2 \('1 um'\); a sweep lists each value once"),
+    (packing_sweep(std=["1 um", 1e-6]), r"'std' lists the value 1e-06 m .* 2 \(1e-06\)"),
+    ({"study": "packing-convergence", "models": {"distribution": "equal"},
+      "parameters": {"tolerance": [1e-2, 1e-3, 0.01]}},
+     r"study 'packing-convergence': parameter 'tolerance' lists the value 0.01 more than once: "
+     r"items 1 \(0.01\) and 3 \(0.01\)"),
+    ({"study": "packing-convergence", "models": {"distribution": "equal"},
+      "parameters": {"n_particles": [200, 300, 200.0]}},
+     r"parameter 'n_particles' lists the value 200 more than once"),
+    ({"study": "relaxation-comparison", "models": {"distribution": "equal"},
+      "parameters": {"tolerance": [1e-2, 1e-2]}},
+     r"study 'relaxation-comparison': parameter 'tolerance' lists the value 0.01"),
+    (scene(parameters={"phi": [0.0, 0.3, -0.0]}), r"'phi' lists the value 0 more than once"),
+    (scene(models={"viscosity": {"name": "modified-n", "n": [1.5, 2.0, 1.5]}}),
+     r"viscosity model 'modified-n': parameter 'n' lists the value 1.5 more than once"),
+    (scene(parameters={"phi": {"start": 0.3, "stop": 0.3, "num": 3}}),
+     r"the grid \{start = 0.3, stop = 0.3, num = 3\} for parameter 'phi' gives the value 0.3 "
+     r"more than once .* distinct start and stop, or a smaller num"),
+])
+def test_a_sweep_that_repeats_a_value_is_refused_naming_it(raw, match):
+    with pytest.raises(SceneError, match=match):
+        load_scene(raw)
+
+
+def test_a_sweep_of_distinct_values_in_units_is_kept_in_si_and_in_order():
+    s = load_scene(packing_sweep(std=["2 um", 1e-6, "1.5 um"]))
+    assert s.models["distribution"][0].sweeps["std"].values == (2e-6, 1e-6, 1.5e-6)
+    one = load_scene(scene(parameters={"phi": {"start": 0.3, "stop": 0.3, "num": 1}}))
+    assert one.values("phi") == (0.3,)

@@ -19,9 +19,10 @@ outputs.
     plots = ["curves"]
 
 A parameter is a scalar, a list, or a ``{start, stop, num}`` grid (``spacing = "log"`` for a
-geometric one); each list or grid of a sweepable parameter becomes a dimension of the Dataset.
-Everything is validated before any work starts; an unknown study, model, parameter or output
-is refused with the valid ones listed and a did-you-mean suggestion.
+geometric one); each list or grid of a sweepable parameter becomes a dimension of the Dataset,
+so its values must differ (after conversion to SI units). Everything is validated before any
+work starts; an unknown study, model, parameter or output is refused with the valid ones
+listed and a did-you-mean suggestion, a sweep that repeats a value with the value named.
 """
 
 from __future__ import annotations
@@ -309,18 +310,52 @@ def _parse_value_unchecked(value: Any, spec: Parameter, owner: str, *, sweepable
     if isinstance(value, dict):
         if not sweepable:
             raise SceneError(f"{owner}: parameter {spec.name!r} cannot be swept; give one value.")
-        return Sweep(tuple(spec.validate(v, owner) for v in _grid(value, spec, owner)), value)
+        return _sweep(_grid(value, spec, owner), value, spec, owner)
     if isinstance(value, list) and not list_kind:
         if not sweepable:
             raise SceneError(f"{owner}: parameter {spec.name!r} cannot be swept; give one value.")
         if not value:
             raise SceneError(f"{owner}: parameter {spec.name!r} is an empty list.")
-        return Sweep(tuple(spec.validate(v, owner) for v in value), value)
+        return _sweep(value, value, spec, owner)
     if isinstance(value, list) and list_kind and value and isinstance(value[0], list):
         if not sweepable:
             raise SceneError(f"{owner}: parameter {spec.name!r} cannot be swept.")
-        return Sweep(tuple(spec.validate(v, owner) for v in value), value)
+        return _sweep(value, value, spec, owner)
     return spec.validate(value, owner)
+
+
+def _sweep(given: list[Any], spec_form: Any, spec: Parameter, owner: str) -> Sweep:
+    """A :class:`Sweep` of the values ``given`` (the scene's list, or a grid's values), each
+    validated (so converted to SI units), refused if two of them are the same value.
+
+    A repeated value would make a non-unique coordinate of the Dataset: both points are
+    computed, but only one can be selected by its value, and the results collide. ``"1 um"``
+    and ``1e-6`` are the same value, as are ``0.0`` and ``-0.0``.
+    """
+    values = tuple(spec.validate(v, owner) for v in given)
+    first: dict[Any, int] = {}
+    for i, v in enumerate(values):
+        j = first.setdefault(v, i)
+        if j == i:
+            continue
+        shown = repr(values[j]) if isinstance(v, str) else _fmt(values[j])
+        if spec.units not in ("", "1") and spec.kind in ("float", "floats", "int"):
+            shown += f" {spec.units}"
+        if isinstance(spec_form, dict):
+            raise SceneError(
+                f"{owner}: the grid {_fmt_grid(spec_form)} for parameter {spec.name!r} gives "
+                f"the value {shown} more than once (points {j + 1} and {i + 1} of "
+                f"{len(values)}); a sweep lists each value once: give distinct start and stop, "
+                "or a smaller num.")
+        raise SceneError(
+            f"{owner}: parameter {spec.name!r} lists the value {shown} more than once: items "
+            f"{j + 1} ({given[j]!r}) and {i + 1} ({given[i]!r}); a sweep lists each value "
+            "once: remove the repeats.")
+    return Sweep(values, spec_form)
+
+
+def _fmt_grid(table: dict[str, Any]) -> str:
+    return "{" + ", ".join(f"{k} = {v!r}" for k, v in table.items()) + "}"
 
 
 def _grid(table: dict[str, Any], spec: Parameter, owner: str) -> list[float]:
