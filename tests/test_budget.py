@@ -31,7 +31,8 @@ def test_available_memory_is_positive_here():
 
 
 @pytest.mark.parametrize("study", ["packing", "packing-sweep", "packing-convergence",
-                                   "microstructure", "powder-viscosity"])
+                                   "relaxation-comparison", "microstructure",
+                                   "powder-viscosity"])
 def test_an_oversized_packing_is_refused_before_any_work(study, monkeypatch):
     monkeypatch.setattr(budget, "available_memory", lambda: 2**30)  # a 1 GiB machine
 

@@ -222,3 +222,33 @@ def test_the_thesis_values_in_its_own_setting():
         assert low <= rho <= high, (label, low, high)
     z = ds["contact_number"].sel(distribution="equal")
     assert abs(float(z.mean()) - 6.04) < 0.05
+
+
+# -- the timings: kernels loaded before the clock starts ------------------------------------------
+def test_each_process_loads_an_algorithms_kernels_before_it_times_a_packing(monkeypatch):
+    # The first packing in a process waited about 1 s for numba to load the cached kernels,
+    # which wall_time charged to it (1.1-1.4 s against 0.13-0.22 s for the next ones).
+    from solderpaste.packing.relocation import RelocationAlgorithm
+    from solderpaste.studies import packing as study
+
+    sizes = []
+    real = RelocationAlgorithm.relax
+
+    def spy(self, state, rng, **kw):
+        sizes.append((state.n_particles, state.boundary))
+        return real(self, state, rng, **kw)
+
+    monkeypatch.setattr(RelocationAlgorithm, "relax", spy)
+    monkeypatch.setattr(study, "_WARM", set())
+    scene = {"study": "packing-convergence", "seed": 4,
+             "models": {"distribution": "equal", "relaxation": QUICK},
+             "parameters": {"n_particles": [30], "tolerance": [1e-2], "seeds": 2}}
+    solderpaste.run(scene)
+    warm = study.WARM_UP_PARTICLES
+    assert sizes == [(warm, "walls"), (30, "walls"), (30, "walls")]
+    sizes.clear()
+    solderpaste.run({**scene, "parameters": {**scene["parameters"], "boundary": "periodic"}})
+    assert sizes == [(warm, "periodic"), (30, "periodic"), (30, "periodic")]
+    sizes.clear()
+    solderpaste.run(scene)  # this process has them now
+    assert sizes == [(30, "walls"), (30, "walls")]

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import json
 import math
+import threading
 import time
 import warnings
 from collections.abc import Iterable
@@ -136,6 +137,42 @@ def check_packing_size(n_particles) -> None:
 
 
 # -- one packing------------------------------------------------------------------------------------
+#: (algorithm, boundary) whose kernels this process has loaded (see :func:`warm_up`).
+_WARM: set[tuple[str, str]] = set()
+_WARM_LOCK = threading.Lock()
+#: The warm-up packing: particles, and the most sweeps it may take.
+WARM_UP_PARTICLES = 64
+WARM_UP_MAX_SWEEPS = 5000
+
+
+def warm_up(relax: tuple[str, dict[str, Any]], boundary: str) -> None:
+    """Load the compiled kernels of ``relax`` for ``boundary`` in this process, once.
+
+    The first packing in a process waits for numba to load its cached kernels (about 1 s on
+    a 2-core machine: 1.1-1.4 s for the first of three 200-particle packings whose others took
+    0.13-0.22 s), which ``wall_time`` would charge to it and which would bend the error
+    against run time of ``packing-convergence`` and ``relaxation-comparison``. So every
+    packing first relaxes, untimed, a packing of :data:`WARM_UP_PARTICLES` equal spheres with
+    the same algorithm and boundary to 1e-2, once per process (worker).
+    """
+    key = (relax[0], boundary)
+    if key in _WARM:
+        return
+    with _WARM_LOCK:
+        if key in _WARM:
+            return
+        import numpy as np
+
+        from solderpaste.core.registry import get_registry
+        from solderpaste.core.relaxation import generate_collective
+
+        rng = np.random.default_rng(0)
+        algorithm = get_registry().load("relaxation", relax[0], **relax[1])
+        state = generate_collective(np.full(WARM_UP_PARTICLES, 1e-5), rng, boundary=boundary)
+        algorithm.relax(state, rng, tolerance=1e-2, max_sweeps=WARM_UP_MAX_SWEEPS)
+        _WARM.add(key)
+
+
 def pack_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, Any]],
                n_particles: int, settings: dict[str, Any], wanted: tuple[str, ...],
                progress: bool = False, *, seed=None) -> dict[str, Any]:
@@ -152,6 +189,7 @@ def pack_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, Any
     from solderpaste.packing import statistics as st
 
     reg = get_registry()
+    warm_up(relax, settings["boundary"])
     start = time.perf_counter()
     distribution = reg.load("distribution", dist[0], **dist[1])
     algorithm = reg.load("relaxation", relax[0], **relax[1])

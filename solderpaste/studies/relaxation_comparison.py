@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import json
 import math
-import time
 from typing import Any
 
 from solderpaste.core.parameters import Parameter
@@ -52,7 +51,6 @@ def comparison_point(dist, algorithms, n_particles: int, tolerances, settings, w
     for relax in algorithms:
         per_tol = []
         for tol in tolerances:
-            start = time.perf_counter()
             res = pack_point(dist, relax, n_particles, {**settings, "tolerance": tol}, wanted,
                              seed=seed)
             hist = res["history"]
@@ -61,7 +59,7 @@ def comparison_point(dist, algorithms, n_particles: int, tolerances, settings, w
                 "contact_number": res.get("contact_number", math.nan),
                 "final_mean_overlap": hist.final_mean_overlap,
                 "final_max_overlap": hist.final_max_overlap,
-                "wall_time": time.perf_counter() - start,
+                "wall_time": res["wall_time"],  # after the kernels' loading (warm_up)
                 "sweeps": hist.sweeps, "converged": int(hist.converged),
                 "undefined": res["undefined"], "verdict": convergence_verdict(res)})
         rows.append(per_tol)
@@ -134,7 +132,10 @@ class RelaxationComparison(Study):
 
         from solderpaste.core.errors import SceneError
 
+        from solderpaste.studies.packing import check_packing_size
+
         p = scene.parameters
+        check_packing_size([p["n_particles"]])
         dists = scene.models["distribution"]
         relaxes = scene.models["relaxation"]
         for choice in (*dists, *relaxes):
