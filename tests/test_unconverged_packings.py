@@ -74,7 +74,7 @@ def test_warn_unconverged_counts_names_the_worst_and_each_advice_once():
     (message,) = [str(w.message) for w in unconverged_warnings(record)]
     assert message.startswith("some-study: 3 of 4 packings ended above their tolerance")
     # the worst is the one farthest above its own tolerance (9x), not the largest overlap
-    assert "0.0009, tolerance 0.0001" in message
+    assert "0.0009 at its last check, tolerance 0.0001" in message
     assert message.count("do A") == 1 and "do B" in message
     with warnings.catch_warnings():
         warnings.simplefilter("error", RelaxationConvergenceWarning)
@@ -183,3 +183,26 @@ def test_the_pair_forces_warning_does_not_point_at_a_variable_it_lacks():
     (message,) = [str(w.message) for w in unconverged_warnings(record)]
     assert "converged" not in ds and "'converged'" not in message
     assert message.startswith("pair-forces: 1 of 1 packings") and "dispersed" in message
+
+
+def test_the_warning_quotes_the_check_that_failed_not_the_expansion_after_it():
+    # A relocation whose last check fails still expands the box, which lowers the final mean
+    # overlap without a check: a tolerance between the two left 'converged' 0 beside a
+    # final_mean_overlap below the tolerance, and the warning quoted the latter as "above".
+    three = {**QUICK, "max_rounds": 3}
+    scene = packing_scene(three, tolerance=1e-6, boundary="periodic", n_particles=100)
+    with pytest.warns(RelaxationConvergenceWarning):
+        first = solderpaste.run(scene)
+    import json
+
+    checked = json.loads(first.attrs["relaxation_counters"])["last_check_overlap"]
+    final = float(first["final_mean_overlap"])
+    assert final < checked  # the failed last check's expansion lowered it
+    tolerance = (checked + final) / 2
+    with pytest.warns(RelaxationConvergenceWarning) as record:
+        ds = solderpaste.run({**scene, "parameters": {**scene["parameters"],
+                                                       "tolerance": tolerance}})
+    assert int(ds["converged"]) == 0 and float(ds["final_mean_overlap"]) < tolerance
+    message = str(unconverged_warnings(record)[0].message)
+    assert f"a mean relative overlap of {checked:.3g} at its last check" in message
+    assert "may read below the tolerance" in message

@@ -217,6 +217,7 @@ def relax_reference(algorithm: RelocationAlgorithm, state: PackingState, rng, *,
         nonlocal x, box
         total, _, _ = overlap_measure(x, radii, box, periodic)
         mean = total / norm
+        counters["last_check_overlap"] = mean  # what decided (see unconverged_advice)
         if mean <= tolerance:
             return True
         shrink = expansion_shrink(mean, p)

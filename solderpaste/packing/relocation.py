@@ -331,7 +331,8 @@ class RelocationAlgorithm(RelaxationAlgorithm):
         return (f"raise the relaxation's max_rounds (all {rounds} ran without a passing "
                 "check; a walled box of 10^5 equal spheres took 35; in a scene, [models] "
                 f'relaxation = {{name = "relocation", max_rounds = {2 * rounds}}}) or loosen '
-                "the tolerance")
+                "the tolerance (the expansion after the last failed check lowers "
+                "final_mean_overlap without a check: it may read below the tolerance)")
 
     def start_advice(self, history) -> str:
         """A packing whose checks passed without one expansion kept the box it started in
@@ -385,6 +386,7 @@ class RelocationAlgorithm(RelaxationAlgorithm):
         def check() -> bool:
             total, _, _ = grid.measure()
             mean = total / norm
+            counters["last_check_overlap"] = mean  # what decided (see unconverged_advice)
             if mean <= tolerance:
                 return True
             shrink = expansion_shrink(mean, p)

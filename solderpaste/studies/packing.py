@@ -273,8 +273,8 @@ def warn_unconverged(study: str, packings: Iterable[tuple], *,
         return
     known = [r for r in bad if math.isfinite(r[1] / r[2])]  # a stored packing may not say
     worst = max(known, key=lambda r: r[1] / r[2]) if known else None
-    how = (f"the worst with a mean relative overlap of {worst[1]:.3g}, tolerance "
-           f"{worst[2]:g}; " if worst else "")
+    how = (f"the worst with a mean relative overlap of {worst[1]:.3g} at its last check, "
+           f"tolerance {worst[2]:g}; " if worst else "")
     advice = joined_advice(rows)
     warnings.warn(f"{study}: {len(bad)} of {len(rows)} packings ended above their tolerance "
                   f"({how}{consequence})" + (f": {advice}." if advice else "."),
@@ -323,12 +323,17 @@ def joined_advice(packings: Iterable[tuple]) -> str:
 
 
 def convergence_verdict(res: dict[str, Any]) -> tuple[bool, float, float, str, str]:
-    """A :func:`pack_point` result as :func:`warn_unconverged` takes it: ``(converged, final
-    mean relative overlap, tolerance, what to change, what the start set)`` (the last for
-    :func:`warn_starts`)."""
+    """A :func:`pack_point` result as :func:`warn_unconverged` takes it: ``(converged, mean
+    relative overlap at the last check, tolerance, what to change, what the start set)`` (the
+    last for :func:`warn_starts`).
+
+    The overlap is that of the algorithm's last check where it records one (the relocation's
+    ``last_check_overlap``): a relocation whose last check fails still expands the box, which
+    lowers the final mean overlap unchecked, so ``final_mean_overlap`` may read below the
+    tolerance of a packing that did not converge. Elsewhere it is the final one."""
     hist = res["history"]
-    return (bool(hist.converged), hist.final_mean_overlap, hist.tolerance, res["advice"],
-            res["start"])
+    checked = hist.counters.get("last_check_overlap", hist.final_mean_overlap)
+    return (bool(hist.converged), float(checked), hist.tolerance, res["advice"], res["start"])
 
 
 def _has_core(state, margin: float) -> bool:
