@@ -592,7 +592,9 @@ def test_motion_kinematics(examples):
             return
         ta = as_array(t)
         if err is not None and np.all(np.isfinite(ta)):
-            assert "overflows" in str(err)  # |t| beyond 1e305 s: the phase omega t is inf
+            # |t| beyond 1e305 s: the phase omega t is inf; beyond largest_resolved_time (at
+            # 150 Hz, 32768 s): the phase is not resolved to PHASE_TOLERANCE
+            assert "overflows" in str(err) or "not resolved" in str(err), err
             return
         assert (err is None) == bool(np.all(np.isfinite(ta))), err
         if err is None:
@@ -633,8 +635,9 @@ def test_motion_strokes(examples):
                 return
         pieces, err = call("motion", law.pieces, a, b, names=names)
         if interval_ok and err is not None:
-            # The displacement at an end beyond the floats (2 m/s for 1e308 s): refused too.
-            assert "overflows" in str(err), err
+            # The displacement at an end beyond the floats (2 m/s for 1e308 s), or a phase
+            # there not resolved (a drawn 10 MHz law from 0.5 s): refused too.
+            assert "overflows" in str(err) or "not resolved" in str(err), err
             interval_ok = False
         # (an empty interval t0 == t1 has one breakpoint and needs no turning points)
         assert (err is None) == (interval_ok or (err is None and a == b)), err

@@ -483,3 +483,68 @@ def test_regression_a_sinusoid_without_vibration_needs_no_phase():
     assert law.acceleration(t) == 0.0
     pieces = law.pieces(0.0, 1.7976931348623157e308)
     assert pieces.count == 1 and pieces.displacements[-1] == 0.02 * 1.7976931348623157e308
+
+
+# -- the phase omega t far from t = 0 ---------------------------------------------------------
+def test_velocity_where_the_phase_is_not_resolved_is_refused_naming_time_frequency_and_bound():
+    # t = 1e300 s at 150 Hz: omega t = 9.4e302 rad, uncertain by 1e287 rad. The velocity was
+    # -0.1559 m/s; the exact one (mpmath, 400 digits: 150 x 1e300 whole cycles) is 0.2085.
+    law = solderpaste.load("motion", "sinusoidal", speed=0.02, amplitude=0.2e-3, frequency=150.0)
+    with mpmath.workdps(400):
+        omega = 2 * mpmath.pi * 150
+        exact = 0.02 + mpmath.mpf(0.2e-3) * omega * mpmath.cos(omega * mpmath.mpf(1e300))
+    assert float(exact) == pytest.approx(0.02 + law.vibration_speed, rel=1e-15)
+    for method in ("velocity", "acceleration", "displacement"):
+        with pytest.raises(ParameterError, match=r"t = 1e\+300 s is not allowed.*150 Hz is not "
+                                                 r"resolved.*below 32768 s"):
+            getattr(law, method)(1e300)
+        with pytest.raises(ParameterError, match=r"t = -32768.0 s"):
+            getattr(law, method)(np.array([0.0, 1.0, -32768.0]))
+
+
+def test_times_below_the_resolved_bound_are_accurate_to_the_phase_tolerance():
+    # The bound is where omega times 4 ulp(t) reaches 2^-26 rad; the actual phase and velocity
+    # errors stay within it (mpmath), down to the last time accepted.
+    from solderpaste.squeegee.motion import PHASE_TOLERANCE, time_resolution
+
+    rng = np.random.default_rng(5)
+    for frequency in (0.01, 1.0, 150.0, 1e5, 27.6e6):
+        law = sinusoidal(amplitude=0.2e-3, frequency=frequency)
+        bound = law.largest_resolved_time()
+        last = math.nextafter(bound, 0.0)
+        assert law.angular_frequency * time_resolution(last) <= PHASE_TOLERANCE
+        assert law.angular_frequency * time_resolution(bound) > PHASE_TOLERANCE
+        with pytest.raises(ParameterError, match="not resolved"):
+            law.velocity(bound)
+        times = np.concatenate(([last, -last], bound * 10.0 ** rng.uniform(-6, 0, 20)))
+        times = times[np.abs(times) < bound]
+        velocity = law.velocity(times)
+        with mpmath.workdps(60):
+            omega = 2 * mpmath.pi * mpmath.mpf(frequency)
+            for t, v in zip(times, velocity):
+                phase = omega * mpmath.mpf(t)
+                assert abs(mpmath.mpf(law.angular_frequency * t) - phase) <= \
+                    law.angular_frequency * time_resolution(t)
+                exact = 0.02 + mpmath.mpf(0.2e-3) * omega * mpmath.cos(phase)
+                assert abs(v - exact) <= law.vibration_speed * PHASE_TOLERANCE
+
+
+def test_the_resolved_bound_is_32768_s_at_150_hz_and_none_without_vibration():
+    assert sinusoidal(frequency=150.0).largest_resolved_time() == 2.0**15
+    assert sinusoidal(frequency=1e5).largest_resolved_time() == 2.0**5
+    assert sinusoidal(amplitude=0.0).largest_resolved_time() == math.inf
+    assert sinusoidal(frequency=0.0).largest_resolved_time() == math.inf
+    # At 1e-300 Hz the phase is resolved up to 2.8e306 s; at 1e-310 Hz at every float time.
+    assert sinusoidal(frequency=1e-300).largest_resolved_time() == 2.0**1018
+    assert sinusoidal(frequency=1e-310).largest_resolved_time() == math.inf
+
+
+def test_a_stroke_whose_turning_points_resolve_but_whose_phase_does_not_is_refused():
+    # At t = 1e5 s the turning points 3 ms apart are still told apart (times resolved to
+    # 6e-11 s), but the phase is uncertain by 5e-8 rad: the displacement there is refused.
+    law = sinusoidal(frequency=150.0)
+    assert law.turning_points(1e5, 1e5 + 0.01).size == 3
+    for call in (lambda: law.pieces(1e5, 1e5 + 0.01), lambda: law.crossings(0.0, 1e5, 1e5 + 0.01),
+                 lambda: law.crossing_counts([0.0], 1e5, 1e5 + 0.01)):
+        with pytest.raises(ParameterError, match=r"t = 100000.0 s is not allowed.*not resolved"):
+            call()

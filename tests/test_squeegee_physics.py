@@ -4,6 +4,7 @@ Figure 4.20 and Riemer's pressures (2.6, 2.7)."""
 from __future__ import annotations
 
 import math
+import warnings
 
 import mpmath
 import numpy as np
@@ -208,3 +209,77 @@ def test_riemer_pressures_fall_as_one_over_the_distance_and_lift_is_equation_2_7
 def test_wedge_angles_outside_zero_to_pi_are_refused(angle):
     with pytest.raises(ParameterError, match="wedge angle"):
         riemer.riemer_coefficients(angle)
+
+
+# -- Riemer at tiny wedge angles (SPEC 7: "small wedge angle in Riemer") --------------------
+def _mp_riemer(angle):
+    """The two factors of (2.6) in mpmath, with the digits that alpha^2 - sin^2 alpha ~
+    alpha^4/3 cancels (about 2 |log10 alpha|) added to the working precision."""
+    with mpmath.workdps(40 + int(2 * max(0.0, -math.log10(angle)))):
+        a = mpmath.mpf(angle)
+        d = a**2 - mpmath.sin(a) ** 2
+        return +(2 * a * mpmath.sin(a) / d), +(2 * mpmath.sin(a) ** 2 / d)
+
+
+@pytest.mark.parametrize("angle", [5e-324, 1e-300, 1e-200, 1.8e-154])
+def test_riemer_coefficients_beyond_the_floats_are_inf_without_a_warning(angle):
+    # ~6/alpha^2 > 1.8e308 below alpha ~ 1.83e-154: inf is the value, not a divide by zero.
+    assert float(_mp_riemer(angle)[1]) == math.inf
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert riemer.riemer_coefficients(angle) == (math.inf, math.inf)
+
+
+# (angle, viscosity, speed, distance): tiny angles whose coefficient overflows while the
+# pressure does not (6e307 Pa at 1e-155 rad), and ordinary ones.
+_RIEMER_CASES = [(1e-300, 2e-160, 3e-145, 1e-3), (1e-200, 1e-100, 1e-150, 5e-3),
+                 (1e-155, 1.0, 1e-3, 1.0), (1.5e-154, 1e-3, 1.0, 1.0),
+                 (1e-100, 1e-100, 1e-90, 1.0),
+                 (1e-12, 200.0, 0.02, 1e-3), (1e-3, 200.0, 0.02, 1e-3), (0.5, 200.0, 0.02, 1e-3),
+                 (2.0, 1e-150, 1e-150, 1e-5), (3.1, 50.0, 0.04, 5e-3)]
+
+
+@pytest.mark.parametrize("angle, eta, v, r", _RIEMER_CASES)
+def test_riemer_pressures_and_lift_agree_with_mpmath_from_tiny_to_ordinary_angles(angle, eta, v,
+                                                                                   r):
+    sq, sc = _mp_riemer(angle)
+    prefactor = mpmath.mpf(eta) * mpmath.mpf(v)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        p_sq, p_sc = riemer.riemer_pressures(angle, eta, v, r)
+        lift = riemer.riemer_lift_force(angle, eta, v, 2.5)
+    assert p_sq == pytest.approx(float(sq * prefactor / r), rel=1e-15, abs=0.0)
+    assert p_sc == pytest.approx(float(sc * prefactor / r), rel=1e-15, abs=0.0)
+    assert lift == pytest.approx(float(2.5 * sq * prefactor), rel=1e-15, abs=0.0)
+
+
+def test_riemer_pressures_broadcast_like_their_scalars_at_tiny_angles():
+    angles, eta, v, r = (np.array(c) for c in zip(*_RIEMER_CASES))
+    p_sq, p_sc = riemer.riemer_pressures(angles[:, None], eta[:, None], v[:, None], r[None, :])
+    assert p_sq.shape == p_sc.shape == (len(_RIEMER_CASES), len(_RIEMER_CASES))
+    # Every case's pressures are representable, though four of the coefficients overflow.
+    assert np.all(np.isfinite(np.diag(p_sq))) and np.all(np.diag(p_sc) > 0)
+    for i, case in enumerate(_RIEMER_CASES):
+        assert (p_sq[i, i], p_sc[i, i]) == riemer.riemer_pressures(*case)
+    np.testing.assert_array_equal(riemer.riemer_lift_force(angles, eta, v),
+                                  [riemer.riemer_lift_force(*c[:3]) for c in _RIEMER_CASES])
+
+
+@pytest.mark.parametrize("angle", [5e-324, 1e-300, 1e-200, 1e-155, 1e-3, 1.0])
+def test_zero_speed_gives_zero_pressure_and_lift_at_any_wedge_angle(angle):
+    # Was NaN (inf * 0) wherever the coefficient overflows, with divide/invalid warnings.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert riemer.riemer_pressures(angle, 1.0, 0.0, 1e-3) == (0.0, 0.0)
+        assert riemer.riemer_pressures(angle, 0.0, 0.02, 1e-3) == (0.0, 0.0)
+        assert riemer.riemer_lift_force(angle, 1.0, 0.0) == 0.0
+        assert riemer.riemer_lift_force(angle, 200.0, 0.02, 0.0) == 0.0
+
+
+def test_a_pressure_beyond_the_floats_is_inf_and_one_just_inside_is_finite():
+    # 6e400 * 20 Pa is beyond the floats; 6e310 * 1e-3 = 6e307 Pa is not (it was inf).
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert riemer.riemer_pressures(1e-200, 1.0, 0.02, 1e-3) == (math.inf, math.inf)
+        p_sq, _ = riemer.riemer_pressures(1e-155, 1.0, 1e-3, 1.0)
+    assert p_sq == pytest.approx(6e307, rel=1e-15, abs=0.0)

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 
 import mpmath
 import numpy as np
@@ -166,3 +167,70 @@ def test_worked_acceleration_values_through_the_functions():
     assert stroke.acceleration_modulus(0.2e-3, 150.0) == pytest.approx(177.5, rel=2e-3)
     np.testing.assert_allclose(stroke.vibration_speed([0.3e-3, 0.2e-3], [100.0, 150.0]),
                                0.1884, rtol=1e-3)
+
+
+# -- (3.5) and its modulus error at the extremes of the floats ------------------------------
+def _mp_separation(speed, amplitude, frequency):
+    """``-omega sqrt(Vs^2 - V0^2)`` and ``1/sqrt(1 - alpha^2) - 1`` in mpmath (60 digits)."""
+    with mpmath.workdps(60):
+        omega = 2 * mpmath.pi * mpmath.mpf(frequency)
+        vs, v0 = mpmath.mpf(amplitude) * omega, mpmath.mpf(speed)
+        alpha = v0 / vs
+        return +(-omega * mpmath.sqrt(vs**2 - v0**2)), +(1 / mpmath.sqrt(1 - alpha**2) - 1)
+
+
+# (V0, A, f): Vs^2 underflows (6e-210 m/s), Vs^2 overflows (6e200 m/s), A omega itself
+# overflows (A = 1.7e308 m at 0.2 Hz), omega itself overflows (f = 1e308 Hz), a subnormal
+# amplitude, the thesis' 0.2 mm at 150 Hz, and 1e-300 m at 1e300 Hz; alpha from 0 to 0.9.
+_EXTREMES = [(0.0, 1e-170, 1e-40), (1e-211, 1e-170, 1e-40), (0.0, 1e200, 1.0),
+             (3e200, 1e200, 1.0), (1.7e308, 1.7e308, 0.2), (0.0, 5e-324, 1e308),
+             (1e-310, 1e-320, 1e10), (0.02, 0.2e-3, 150.0), (0.17, 0.2e-3, 150.0),
+             (1e-300, 1e-300, 1e300)]
+
+
+@pytest.mark.parametrize("v0, a, f", _EXTREMES)
+def test_separation_acceleration_agrees_with_mpmath_wherever_it_is_a_float(v0, a, f):
+    # Was -0.0 for 3.9e-249 m/s^2, and an overflow RuntimeWarning for 3.9e201 m/s^2.
+    expected, _ = _mp_separation(v0, a, f)
+    assert mpmath.mpf("2.3e-308") < -expected < mpmath.mpf("1.79e308")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        got = stroke.separation_acceleration_thesis(v0, a, f)
+    assert got == pytest.approx(float(expected), rel=1e-14, abs=0.0)
+
+
+@pytest.mark.parametrize("v0, a, f", _EXTREMES)
+def test_modulus_approximation_error_agrees_with_mpmath_at_the_extremes(v0, a, f):
+    # Was NaN (0/0 from the underflowed Vs^2) at 1e-170 m and 1e-40 Hz.
+    _, expected = _mp_separation(v0, a, f)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        got = stroke.modulus_approximation_error(v0, a, f)
+    if v0 == 0.0:
+        assert got == 0.0
+    else:
+        assert got == pytest.approx(float(expected), rel=1e-14, abs=0.0)
+
+
+def test_separation_acceleration_beyond_the_floats_is_signed_inf_or_zero_silently():
+    # A omega^2 = 3.9e617 and 3.9e-899 m/s^2: out of range both ways; no RuntimeWarning.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        big = stroke.separation_acceleration_thesis(0.0, 1e308, 1e308)
+        tiny = stroke.separation_acceleration_thesis(0.0, 1e-300, 1e-300)
+        none = stroke.separation_acceleration_thesis([0.02, 0.0], [0.02e-3, 0.0], 100.0)
+        error = stroke.modulus_approximation_error(0.0, 1e-300, 1e-300)
+    assert big == -math.inf and tiny == 0.0 and math.copysign(1.0, tiny) == -1.0
+    assert np.all(np.isnan(none)) and error == 0.0
+
+
+def test_separation_functions_broadcast_and_agree_with_the_regime():
+    a, f = 0.2e-3, 150.0
+    v0 = np.array([0.0, 0.02, 0.2, stroke.vibration_speed(a, f)])  # backward, forward, stop
+    accel = stroke.separation_acceleration_thesis(v0, a, f)
+    backward = stroke.velocity_regime_code(v0, a, f) == 2
+    np.testing.assert_array_equal(np.isnan(accel), ~backward)
+    for i in np.flatnonzero(backward):
+        assert accel[i] == stroke.separation_acceleration_thesis(float(v0[i]), a, f)
+    with pytest.raises(ParameterError, match="do not broadcast"):
+        stroke.modulus_approximation_error([0.0, 0.1], [1e-3, 2e-3, 3e-3], 100.0)

@@ -16,11 +16,28 @@ from solderpaste.core.errors import ParameterError
 from solderpaste.core.motion import MotionLaw
 from solderpaste.core.parameters import Parameter
 
-__all__ = ["ConstantSpeed", "SinusoidalVibration", "MAX_TURNING_POINTS", "checked"]
+__all__ = ["ConstantSpeed", "SinusoidalVibration", "MAX_TURNING_POINTS", "PHASE_TOLERANCE",
+           "checked", "time_resolution"]
 
 #: A stroke asking for more turning points than this is refused before any memory is used
 #: (ten million cycles; a 1 s stroke at 100 kHz has 2e5).
 MAX_TURNING_POINTS = 2 * 10**7
+
+#: The largest error [rad] allowed in a vibration phase ``omega t``: ``2^-26 = sqrt(eps)``
+#: (1.5e-8), so that ``sin(omega t)`` and ``cos(omega t)`` keep at least half of the float's
+#: 16 digits. At 150 Hz times up to 32768 s (9 h) are resolved well enough, at 100 kHz 32 s.
+PHASE_TOLERANCE = 2.0**-26
+
+
+def time_resolution(t):
+    """``4 ulp(|t|)`` [s], float or array: how finely times near ``t`` are resolved, with a
+    margin. A phase ``fl(omega t)`` differs from the exact ``2 pi f t`` by less than ``omega``
+    times this (by ``3 u |omega t| < 3 omega ulp(t)``, ``u = 2^-53``, the roundings of
+    ``2 pi``, of ``omega = 2 pi f`` and of the product together)."""
+    import numpy as np
+
+    return 4.0 * np.spacing(np.abs(t))
+
 
 _SPEED = Parameter("speed", 0.02, "m/s", "constant printing speed V0 of the squeegee", low=0.0)
 
@@ -111,6 +128,13 @@ class SinusoidalVibration(MotionLaw):
     so that it stays accurate as ``alpha -> 1``. At ``V0 = A omega`` exactly there are no
     turning points: the tip stops once a cycle and goes on forward (Figure 3.3, curve 2).
 
+    Far from ``t = 0`` the float phase ``omega t`` is uncertain by ``omega`` times the time
+    resolution ``4 ulp(t)`` (:func:`time_resolution`, as for the turning points), and
+    ``sin(omega t)`` loses its digits with it: the displacement, velocity and acceleration are
+    refused with :class:`ParameterError` where that exceeds :data:`PHASE_TOLERANCE`
+    (``sqrt(eps)`` rad), i.e. for ``|t|`` at or beyond :meth:`largest_resolved_time`
+    (32768 s at 150 Hz), never returned with their vibration term meaningless.
+
     Parameters
     ----------
     speed : float [m/s]
@@ -182,9 +206,32 @@ class SinusoidalVibration(MotionLaw):
         one_minus_alpha = (vs - self.speed) / vs  # exact difference: accurate as alpha -> 1
         return math.asin(math.sqrt(0.5 * one_minus_alpha)) / math.pi
 
+    def largest_resolved_time(self) -> float:
+        """The bound [s] on ``|t|`` below which the phase ``omega t`` is known to
+        :data:`PHASE_TOLERANCE` (``omega`` times :func:`time_resolution` at most that); ``inf``
+        without a vibration, whose kinematics need no phase.
+
+        Examples
+        --------
+        >>> SinusoidalVibration(frequency="150 Hz").largest_resolved_time()
+        32768.0
+        """
+        omega = self.angular_frequency
+        if not self._vibrates:
+            return math.inf
+        if not math.isfinite(omega):
+            return 0.0  # omega t overflows at every t != 0 (and is NaN at 0)
+        # 4 omega ulp(t) <= 2^-26 with ulp(t) = 2^(e - 52) for t in [2^e, 2^(e+1)) and
+        # omega = m 2^k, m in [1/2, 1), is m 2^(k + e) <= 2^24: e <= 24 - k (25 - k if m = 1/2).
+        # Subnormal times, spaced 2^-1074, pass at every finite omega.
+        m, k = math.frexp(omega)
+        e_max = (25 if m == 0.5 else 24) - k
+        return math.ldexp(1.0, e_max + 1) if e_max < 1023 else math.inf
+
     # -- kernels -----------------------------------------------------------------------------
     def _phase(self, t):
-        """``omega t`` [rad]; refused where it overflows (sin(inf) would be a silent NaN)."""
+        """``omega t`` [rad]; refused where it overflows (sin(inf) would be a silent NaN) and
+        where it is not resolved to :data:`PHASE_TOLERANCE` (silent garbage)."""
         import numpy as np
 
         with np.errstate(over="ignore"):
@@ -194,6 +241,19 @@ class SinusoidalVibration(MotionLaw):
             raise ParameterError(f"{self._owner()}: t = {bad!r} s is not allowed; the phase "
                                  f"omega t overflows at {self.frequency:g} Hz (|t| must stay "
                                  f"below {np.finfo(float).max / self.angular_frequency:.3g} s).")
+        # The uncertainty grows with |t|: the largest time decides (one scalar, not an array).
+        if np.size(t) and self.angular_frequency * time_resolution(np.max(np.abs(t))) \
+                > PHASE_TOLERANCE:
+            where = self.angular_frequency * time_resolution(t) > PHASE_TOLERANCE
+            bad = float(np.asarray(t)[where].flat[0])
+            worst = float(self.angular_frequency * time_resolution(bad))
+            raise ParameterError(
+                f"{self._owner()}: t = {bad!r} s is not allowed; times that large are resolved "
+                f"to {float(time_resolution(bad)):.3g} s, so the phase omega t at "
+                f"{self.frequency:g} Hz is not resolved: it is uncertain by up to {worst:.3g} "
+                f"rad, more than the {PHASE_TOLERANCE:.3g} rad allowed (|t| must stay below "
+                f"{self.largest_resolved_time():.6g} s at this frequency). Shift the time "
+                "origin closer to the stroke.")
         return phase
 
     # Without a vibration (A = 0 or f = 0) the vibration terms are exactly 0 at any time: the
@@ -241,7 +301,7 @@ class SinusoidalVibration(MotionLaw):
         # the float spacing of the times can exceed that, and the turning points (and so the
         # monotone pieces) can no longer be told apart.
         separation = min(2.0 * delta, 1.0 - 2.0 * delta) / f
-        resolution = 4.0 * math.ulp(max(abs(t0), abs(t1)))
+        resolution = float(time_resolution(max(abs(t0), abs(t1))))
         if resolution >= separation:
             raise ParameterError(
                 f"{self._owner()}: the interval [t0, t1] = [{t0:g}, {t1:g}] s is not allowed: "

@@ -25,7 +25,12 @@ cancels catastrophically (direct evaluation loses half the digits at ``alpha = 1
 and all of them at ``1e-8``). It is
 computed as ``(alpha - sin alpha)(alpha + sin alpha)`` with ``alpha - sin alpha`` from its
 series, and the coefficients in scaled form, so they keep full precision down to angles whose
-coefficient ``~ 6/alpha^2`` overflows; the tests compare them with mpmath.
+coefficient ``~ 6/alpha^2`` overflows (below ``alpha ~ 1.8e-154``), where they are ``inf``.
+The pressures and the lift are not taken as that coefficient times ``eta V/r``: each factor is
+split into its mantissa and its power of two and the powers are summed, so a product is
+``inf`` or ``0`` only where its exact value is beyond the floats (``alpha = 1e-155`` with
+``eta V/r = 1e-3`` gives ``6e307`` Pa, not ``inf``), zero speed gives exactly zero at any
+angle, and no RuntimeWarning escapes; the tests compare them with mpmath from ``1e-300`` rad.
 """
 
 from __future__ import annotations
@@ -33,6 +38,7 @@ from __future__ import annotations
 import math
 
 from solderpaste.core.errors import ParameterError
+from solderpaste.core.parameters import broadcast_together
 
 __all__ = ["riemer_coefficients", "riemer_lift_force", "riemer_pressures", "roll_factor"]
 
@@ -78,6 +84,43 @@ def _scaled_parts(a):
     return sinc, q, p
 
 
+def _coefficient_parts(angle, owner: str):
+    """``(alpha, c, s)``, arrays of the shape of ``angle``: the squeegee factor is
+    ``c/alpha^2`` and the screen factor ``c s/alpha^2``."""
+    import numpy as np
+
+    a = _angles(angle, owner)
+    sinc, q, p = _scaled_parts(np.atleast_1d(a))
+    # alpha^2 - sin^2 alpha = alpha^4 q p, so the factors are (2 sinc / (q p)) / alpha^2 times
+    # 1 (squeegee) or sinc (screen): no cancellation, no underflow of alpha^4.
+    return a, (2.0 * sinc / (q * p)).reshape(a.shape), sinc.reshape(a.shape)
+
+
+def _product(numerators, denominators):
+    """``prod(numerators)/prod(denominators)``, each factor a non-negative float array, ``inf``
+    or ``0`` only where the exact value is beyond the floats: the mantissas (in [1/2, 1)) are
+    multiplied and the powers of two summed, so no partial product over- or underflows.
+    Rounded once per factor, and once more where the result is subnormal."""
+    import numpy as np
+
+    mantissa, exponent = 1.0, 0
+    for x in numerators:
+        m, e = np.frexp(x)
+        mantissa, exponent = mantissa * m, exponent + e
+    for x in denominators:
+        m, e = np.frexp(x)
+        mantissa, exponent = mantissa / m, exponent - e
+    with np.errstate(over="ignore", under="ignore"):
+        return np.ldexp(mantissa, exponent)
+
+
+def _shaped(out):
+    import numpy as np
+
+    out = np.asarray(out, dtype=float)
+    return float(out) if out.ndim == 0 else out
+
+
 def riemer_coefficients(angle):
     """The angular factors of (2.6): ``2 alpha sin(alpha)/(alpha^2 - sin^2 alpha)`` (squeegee)
     and ``2 sin^2(alpha)/(alpha^2 - sin^2 alpha)`` (screen) [1].
@@ -90,6 +133,8 @@ def riemer_coefficients(angle):
     Returns
     -------
     squeegee, screen : float or numpy.ndarray [1]
+        Full precision (mpmath, 1e-14) wherever they are below the largest float; ``inf``
+        (no warning) below ``alpha ~ 1.8e-154`` rad, where ``~ 6/alpha^2`` is beyond it.
 
     Examples
     --------
@@ -99,20 +144,8 @@ def riemer_coefficients(angle):
     >>> round(sq - 6e6, 6), round(sc - 6e6, 6)
     (-0.2, -1.2)
     """
-    import numpy as np
-
-    a = _angles(angle, "riemer_coefficients")
-    sinc, q, p = _scaled_parts(np.atleast_1d(a))
-    # alpha^2 - sin^2 alpha = alpha^4 q p, so the factors are (2 sinc / (q p)) / alpha^2 times
-    # 1 (squeegee) or sinc (screen): no cancellation, no underflow of alpha^4.
-    base = 2.0 * sinc / (q * p)
-    a1 = np.atleast_1d(a)
-    with np.errstate(over="ignore"):
-        squeegee = base / a1**2
-        screen = base * sinc / a1**2
-    if np.ndim(a) == 0:
-        return float(squeegee[0]), float(screen[0])
-    return squeegee.reshape(a.shape), screen.reshape(a.shape)
+    a, base, sinc = _coefficient_parts(angle, "riemer_coefficients")
+    return _shaped(_product((base,), (a, a))), _shaped(_product((base, sinc), (a, a)))
 
 
 def riemer_pressures(angle, viscosity, speed, distance):
@@ -132,6 +165,10 @@ def riemer_pressures(angle, viscosity, speed, distance):
     Returns
     -------
     p_squeegee, p_screen : float or numpy.ndarray [Pa]
+        Exactly 0 where ``eta V = 0``; ``inf`` only where the exact pressure is beyond the
+        largest float. Not the coefficient times ``eta V/r``, which would be ``inf`` wherever
+        the coefficient alone overflows (``alpha < 1.8e-154`` rad, ``6e307`` Pa at
+        ``alpha = 1e-155``, ``eta V/r = 1e-3``) and NaN at zero speed there.
     """
     import numpy as np
 
@@ -140,19 +177,21 @@ def riemer_pressures(angle, viscosity, speed, distance):
     eta = checked(viscosity, "viscosity", "riemer_pressures", units="Pa s")
     v = checked(speed, "speed", "riemer_pressures", units="m/s")
     r = checked(distance, "distance", "riemer_pressures", positive=True, units="m")
-    sq, sc = riemer_coefficients(angle)
-    p_sq = np.asarray(sq) * eta * v / r
-    p_sc = np.asarray(sc) * eta * v / r
-    if p_sq.ndim == 0:
-        return float(p_sq), float(p_sc)
-    return p_sq, p_sc
+    a, base, sinc = _coefficient_parts(angle, "riemer_pressures")
+    a_b, eta, v, r = broadcast_together(
+        {"angle": a, "viscosity": eta, "speed": v, "distance": r}, "riemer_pressures")
+    a, base, sinc = (np.broadcast_to(x, a_b.shape) for x in (a, base, sinc))
+    p_sq = _product((base, eta, v), (r, a, a))
+    p_sc = _product((base, sinc, eta, v), (r, a, a))
+    return _shaped(p_sq), _shaped(p_sc)
 
 
 def riemer_lift_force(angle, viscosity, speed, roll_factor=1.0):
     """Riemer's lift force (2.7) [N/m] on the squeegee, per unit length of the blade.
 
     ``roll_factor`` is the thesis' ``f(Q)`` [1], growing with the quantity of paste in front
-    of the squeegee (see :func:`roll_factor`).
+    of the squeegee (see :func:`roll_factor`). Like :func:`riemer_pressures`, exactly 0 where
+    ``f(Q) eta V = 0`` and ``inf`` only where the exact force is beyond the largest float.
     """
     import numpy as np
 
@@ -161,9 +200,11 @@ def riemer_lift_force(angle, viscosity, speed, roll_factor=1.0):
     eta = checked(viscosity, "viscosity", "riemer_lift_force", units="Pa s")
     v = checked(speed, "speed", "riemer_lift_force", units="m/s")
     fq = checked(roll_factor, "roll_factor", "riemer_lift_force")
-    sq, _ = riemer_coefficients(angle)
-    out = fq * np.asarray(sq) * eta * v
-    return float(out) if out.ndim == 0 else out
+    a, base, _ = _coefficient_parts(angle, "riemer_lift_force")
+    a_b, eta, v, fq = broadcast_together(
+        {"angle": a, "viscosity": eta, "speed": v, "roll_factor": fq}, "riemer_lift_force")
+    a, base = (np.broadcast_to(x, a_b.shape) for x in (a, base))
+    return _shaped(_product((fq, base, eta, v), (a, a)))
 
 
 def roll_factor(roll_size, cutoff):

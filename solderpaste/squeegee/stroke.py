@@ -25,6 +25,7 @@ from typing import Any
 
 from solderpaste.core.errors import ParameterError
 from solderpaste.core.motion import MotionLaw
+from solderpaste.core.parameters import broadcast_together
 from solderpaste.squeegee.motion import checked
 
 __all__ = [
@@ -114,6 +115,33 @@ def velocity_regime(law_or_speed: Any, amplitude=None, frequency=None) -> str:
     return REGIMES[int(velocity_regime_code(law_or_speed, amplitude, frequency))]
 
 
+def _scaled_speeds(speed, amplitude, frequency, owner: str):
+    """``V_s = A omega`` and ``V0`` on a common power-of-two scale: ``(m, w, k, mw, ew)`` with
+    ``V_s = m 2^k``, ``V0 = w 2^k``, ``omega = mw 2^ew``, ``m, mw`` in ``[1/2, 1)`` (or 0).
+
+    ``m`` is the mantissa of ``fl(A omega)`` (the same rounding as :func:`vibration_speed`
+    wherever that is a normal float, so ``w < m`` exactly where ``V0 < V_s`` there), but it
+    exists where ``A omega`` or ``omega`` itself under- or overflows. ``w`` is exact unless
+    ``alpha = w/m`` is below about ``1e-308`` (``w`` subnormal, its square negligible), and
+    ``inf`` (so not below ``m``) where ``V0`` is beyond ``2^1024 V_s``.
+    """
+    import numpy as np
+
+    v0 = checked(speed, "speed", owner, units="m/s")
+    a = checked(amplitude, "amplitude", owner, units="m")
+    f = checked(frequency, "frequency", owner, units="Hz")
+    v0, a, f = broadcast_together({"speed": v0, "amplitude": a, "frequency": f}, owner)
+    mf, ef = np.frexp(f)
+    mw, ew = np.frexp(2.0 * math.pi * mf)  # fl(2 pi f) is this times 2^ef: omega never inf
+    ew = ew + ef
+    ma, ea = np.frexp(a)
+    m, k = np.frexp(ma * mw)
+    k = k + ea + ew
+    with np.errstate(over="ignore", under="ignore"):
+        w = np.ldexp(v0, -k)
+    return m, w, k, mw, ew
+
+
 def separation_acceleration_thesis(speed, amplitude, frequency):
     """The tip's acceleration [m/s2] at the moment it starts to move backward, (3.4)–(3.5).
 
@@ -121,37 +149,49 @@ def separation_acceleration_thesis(speed, amplitude, frequency):
 
         \\cos(\\omega t) = -\\frac{V_0}{A\\omega} = -\\alpha, \\qquad
         a_t = -A\\omega^2\\sqrt{1-\\alpha^2} = -\\omega V_s \\sqrt{1 - \\alpha^2}
+            = -\\omega\\sqrt{(V_s - V_0)(V_s + V_0)}
 
     NaN where ``alpha >= 1`` (no backward motion, so no separation). For the sinusoidal law
     this is exact; :class:`PasteRoll` evaluates the acceleration of any law at its exact
     separation instants, and the tests show the two agree.
+
+    Evaluated in the last form with ``V_s``, ``V0`` and ``omega`` scaled by powers of two, so
+    that nothing under- or overflows before the result does: to a few ulps (mpmath) wherever
+    ``|a_t|`` is a normal float, ``-0.0`` or ``-inf`` (no warning) only where its exact value
+    is beyond the floats. As ``alpha -> 1`` the rounding of ``V_s = A omega`` (one ulp) limits
+    the relative accuracy to about ``1e-16/(1 - alpha)``, which is the problem's own condition.
     """
     import numpy as np
 
-    v0 = checked(speed, "speed", "separation_acceleration_thesis", units="m/s")
-    vs = np.asarray(vibration_speed(amplitude, frequency), dtype=float)
-    f = checked(frequency, "frequency", "separation_acceleration_thesis", units="Hz")
-    with np.errstate(divide="ignore", invalid="ignore"):
-        # 1 - alpha^2 = (Vs - V0)(Vs + V0)/Vs^2, without the cancellation of 1 - alpha^2.
-        root = np.sqrt((vs - v0) * (vs + v0)) / vs
-        out = np.where(v0 < vs, -_omega(f) * vs * root, np.nan)
+    m, w, k, mw, ew = _scaled_speeds(speed, amplitude, frequency,
+                                     "separation_acceleration_thesis")
+    backward = w < m
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        # omega sqrt(Vs^2 - V0^2) = mw sqrt((m - w)(m + w)) 2^(ew + k): (m - w)(m + w) lies
+        # in [2^-53, 1) (w < m in [1/2, 1)), and the scale is applied once, at the end.
+        root = np.sqrt((m - w) * (m + w))
+        out = np.where(backward, -np.ldexp(mw * root, ew + k), np.nan)
     return _scalar(out)
 
 
 def modulus_approximation_error(speed, amplitude, frequency):
     """Relative error [1] of taking the acceleration modulus ``A omega^2`` for the
     acceleration at separation, as 3.1.2 does "if alpha < 1/3":
-    ``1/sqrt(1 - alpha^2) - 1`` (6.1 % at alpha = 1/3); NaN where ``alpha >= 1``."""
+    ``1/sqrt(1 - alpha^2) - 1`` (6.1 % at alpha = 1/3); NaN where ``alpha >= 1``.
+
+    Evaluated as ``alpha^2/(s (1 + s))``, ``s = sqrt(1 - alpha^2)``, from ``V_s`` and ``V0``
+    scaled by a common power of two (as :func:`separation_acceleration_thesis`): no
+    cancellation at small ``alpha``, exactly 0 at ``V0 = 0``, and accurate (mpmath) wherever
+    ``alpha`` is, even where ``V_s^2`` or ``V0^2`` under- or overflows.
+    """
     import numpy as np
 
-    v0 = checked(speed, "speed", "modulus_approximation_error", units="m/s")
-    vs = np.asarray(vibration_speed(amplitude, frequency), dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        one_minus = (vs - v0) * (vs + v0) / vs**2
-        # 1/sqrt(1-u) - 1 = u / (sqrt(1-u) (1 + sqrt(1-u))) with u = alpha^2: no cancellation.
-        s = np.sqrt(one_minus)
-        u = (v0 / vs) ** 2
-        out = np.where(v0 < vs, u / (s * (1.0 + s)), np.nan)
+    m, w, _, _, _ = _scaled_speeds(speed, amplitude, frequency, "modulus_approximation_error")
+    backward = w < m
+    with np.errstate(under="ignore", divide="ignore", invalid="ignore"):
+        s = np.sqrt((m - w) * (m + w)) / m
+        u = (w / m) ** 2
+        out = np.where(backward, u / (s * (1.0 + s)), np.nan)
     return _scalar(out)
 
 
