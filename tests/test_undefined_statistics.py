@@ -54,7 +54,7 @@ def test_only_the_statistics_asked_for_are_named():
 
 
 def test_a_packing_with_room_for_every_statistic_gives_no_warning():
-    scene = {**TINY, "parameters": {"n_particles": 300, "tolerance": 1e-2}}
+    scene = {**TINY, "parameters": {"n_particles": 500, "tolerance": 1e-2}}
     with warnings.catch_warnings():
         warnings.simplefilter("error", UndefinedStatisticWarning)
         ds = solderpaste.run(scene)
@@ -112,3 +112,27 @@ def test_the_command_line_prints_it_as_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     (line,) = [ln for ln in err.splitlines() if "NaN" in ln]
     assert line.startswith("solderpaste: warning: packing: contact_number NaN in 1 of 1")
+
+
+def test_a_core_thinner_than_two_mean_diameters_is_undefined_not_noise():
+    # 200 equal spheres in walls: the box is 11.4 radii wide, so the default core_margin of 5
+    # radii leaves a core 1.4 radii wide, which measured 0.18 (deficit -2.1) beside 0.56.
+    scene = {"study": "packing", "seed": 1,
+             "models": {"distribution": {"name": "equal", "radius": "15 um"},
+                        "relaxation": {"name": "relocation", "first_pass_blocks": 3,
+                                       "blocks_per_round": 3, "settle_rounds": 2,
+                                       "settle_blocks": 3}},
+             "parameters": {"n_particles": 200, "tolerance": 1e-2},
+             "outputs": {"variables": ["packing_density", "core_packing_density",
+                                       "wall_density_deficit"]}}
+    with pytest.warns(UndefinedStatisticWarning, match="two|wide enough"):
+        ds = solderpaste.run(scene)
+    assert math.isnan(float(ds["core_packing_density"]))
+    assert math.isnan(float(ds["wall_density_deficit"]))
+    from solderpaste.packing import statistics as st
+
+    # a smaller margin leaves a core wide enough, and its density is a packing's
+    narrow = solderpaste.run({**scene, "parameters": {**scene["parameters"],
+                                                       "core_margin": 3.0}})
+    assert 0.5 < float(narrow["core_packing_density"]) < 0.75
+    assert st.CORE_MIN_WIDTH == 4.0

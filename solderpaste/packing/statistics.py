@@ -32,8 +32,9 @@ from solderpaste.core.errors import ParameterError
 from solderpaste.core.relaxation import PackingState
 
 __all__ = [
-    "CONTACT_GAP", "CONTACT_WALL_MARGIN", "CORE_MARGIN", "ISOTROPY_MARGIN",
+    "CONTACT_GAP", "CONTACT_WALL_MARGIN", "CORE_MARGIN", "CORE_MIN_WIDTH", "ISOTROPY_MARGIN",
     "chi2_uniformity", "contact_histogram", "contact_numbers", "core_packing_density",
+    "core_region",
     "disc_rectangle_area", "isotropy_test", "mean_radius_by_contacts", "packing_density",
     "powder_packing_density", "size_histogram", "sphere_box_volume", "wall_density_deficit",
     "wall_density_profile",
@@ -50,6 +51,10 @@ ISOTROPY_MARGIN = 1.75
 #: The core region of the core density lies this many mean radii inside the walls (the walls'
 #: layering has died out there; see :func:`wall_density_profile`).
 CORE_MARGIN = 5.0
+#: ... and must be at least this many mean radii (two mean diameters) wide in every direction:
+#: a thinner core holds a fraction of a particle, and its density is noise (200 equal
+#: spheres in walls, box 11.4 r, core 1.4 r wide: 0.18 beside a packing of 0.56).
+CORE_MIN_WIDTH = 4.0
 
 # Gauss-Legendre on [0, 1] composed with x = a + (b - a)(3u^2 - 2u^3): the cross-section area
 # behaves like (x - x_k)^(3/2) beyond a kink x_k, which the map makes smooth (u^3).
@@ -198,6 +203,21 @@ def sphere_box_volume(centres, radii, lo, hi):
     return out
 
 
+def core_region(state: PackingState, margin: float = CORE_MARGIN):
+    """The core region ``margin`` mean radii inside every wall: its corners ``(lo, hi)`` [m],
+    or ``None`` where it is narrower than :data:`CORE_MIN_WIDTH` mean radii in some direction
+    (or the box has none). A periodic packing's core is its whole box."""
+    if state.periodic:
+        return np.zeros(3), state.box.copy()
+    m = float(margin) * state.mean_radius
+    lo = np.full(3, m)
+    hi = state.box - m
+    if not (np.all(hi - lo >= CORE_MIN_WIDTH * state.mean_radius) and math.isfinite(m)
+            and m >= 0):
+        return None
+    return lo, hi
+
+
 def core_packing_density(state: PackingState, *, margin: float = CORE_MARGIN) -> float:
     """Packing density [1] of the core region ``margin`` mean radii inside every wall.
 
@@ -208,19 +228,20 @@ def core_packing_density(state: PackingState, *, margin: float = CORE_MARGIN) ->
     Raises
     ------
     ParameterError
-        If the core is empty (the box is narrower than twice the margin).
+        If the core is narrower than :data:`CORE_MIN_WIDTH` mean radii in some direction
+        (the box is narrower than twice the margin plus two mean diameters): such a core
+        holds a fraction of a particle, and its density would be noise.
     """
     state = _check_state(state, "core_packing_density")
     if state.periodic:
         return state.packing_density
-    m = float(margin) * state.mean_radius
-    lo = np.full(3, m)
-    hi = state.box - m
-    if np.any(hi <= lo) or not math.isfinite(m) or m < 0:
+    region = core_region(state, margin)
+    if region is None:
         raise ParameterError(
-            f"core_packing_density: margin = {margin!r} mean radii leaves no core in the box "
-            f"{state.box.tolist()} m (mean radius {state.mean_radius:.6g} m); use a smaller "
-            "margin or a larger packing.")
+            f"core_packing_density: margin = {margin!r} mean radii leaves no core at least "
+            f"{CORE_MIN_WIDTH:g} mean radii wide in the box {state.box.tolist()} m (mean "
+            f"radius {state.mean_radius:.6g} m); use a smaller margin or a larger packing.")
+    lo, hi = region
     volume = sphere_box_volume(state.centres, state.radii, lo, hi).sum()
     return float(volume / np.prod(hi - lo))
 

@@ -222,10 +222,10 @@ def pack_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, Any
             margin = settings["core_margin"]
             undefined.append((
                 "core_packing_density, wall_density_deficit",
-                f"a box whose smallest side ({min(final.box):.3g} m) is not more than twice "
-                f"core_margin ({margin:g} mean radii, {margin * final.mean_radius:.3g} m) has "
-                "no core region; use more particles, a smaller core_margin or a periodic "
-                "boundary"))
+                f"a box whose smallest side ({min(final.box):.3g} m) is less than twice "
+                f"core_margin ({margin:g} mean radii, {margin * final.mean_radius:.3g} m) plus "
+                f"{st.CORE_MIN_WIDTH:g} mean radii has no core region wide enough to measure; "
+                "use more particles, a smaller core_margin or a periodic boundary"))
         out["core_packing_density"] = core
         out["wall_density_deficit"] = 0.0 if final.periodic else \
             1.0 - final.packing_density / core
@@ -337,7 +337,9 @@ def convergence_verdict(res: dict[str, Any]) -> tuple[bool, float, float, str, s
 
 
 def _has_core(state, margin: float) -> bool:
-    return state.periodic or bool(min(state.box) > 2.0 * margin * state.mean_radius)
+    from solderpaste.packing.statistics import core_region
+
+    return core_region(state, margin) is not None
 
 
 def _settings(scene: Scene) -> dict[str, Any]:
