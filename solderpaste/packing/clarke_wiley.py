@@ -25,8 +25,16 @@ Wiley's model (1987) [1]_, [2]_:
 3. Steps 1 and 2 repeat until the **largest** relative overlap is below the tolerance.
 
 The constants are this reading's (the thesis gives none and the paper's are not reproduced
-here); each is a parameter. The pair list comes from the shared cell lists, rebuilt when a
-particle moves ``skin r_i`` from its list position; the kernel is
+here); each is a parameter. The step sets how far the moves get before the shrinks take over:
+200 equal spheres (periodic, tolerance 1e-2) pack to 0.17, 0.37, 0.52, 0.59, 0.62, 0.52 and
+0.37 at ``step`` = 0.01, 0.03, 0.1, 0.5, 1, 1.5 and 2, and to 0.001 at 1e-3 (converged: the
+moves no longer help, every sweep stalls and shrinks, and the box grows round the random
+start). A converged packing looser than random sequential addition has the counter
+``looser_than_random_addition`` 1 and :meth:`ClarkeWileyAlgorithm.start_advice` says so (see
+:func:`~solderpaste.packing.jodrey_tory.random_addition_shortfall`).
+
+The pair list comes from the shared cell lists, rebuilt when a particle moves ``skin r_i``
+from its list position; the kernel is
 :func:`solderpaste.packing._kernels_algorithms.cw_sweep`, the plain reading
 :func:`cw_sweep_plain`.
 
@@ -61,6 +69,8 @@ from solderpaste.core.relaxation import (
     RelaxationAlgorithm,
 )
 from solderpaste.packing.jodrey_tory import (
+    RANDOM_ADDITION_DENSITY,
+    random_addition_shortfall,
     skin_parameter,
     _p,
     _place,
@@ -170,6 +180,20 @@ class ClarkeWileyAlgorithm(RelaxationAlgorithm):
         skin_parameter(1.0),
     )
 
+    def start_advice(self, history) -> str:
+        """A converged packing looser than random sequential addition (the counter
+        ``looser_than_random_addition``): the moves did not separate the particles, and the
+        shrinks (box enlargements) did."""
+        if not history.converged or not history.counters.get("looser_than_random_addition"):
+            return ""
+        return (f"of relaxation {self.name!r} ended looser than spheres placed at random "
+                f"without ever moving (random sequential addition: {RANDOM_ADDITION_DENSITY}; "
+                "in walls allowing for their looser layer): its moves did not separate the "
+                "particles, so its shrinks enlarged the box round the random start instead; "
+                f"bring step ({self._params['step']:g} here) nearer 1, the default (200 equal "
+                "spheres, periodic, pack to about 0.17, 0.37, 0.52, 0.62 and 0.37 at 0.01, "
+                "0.03, 0.1, 1 and 2)")
+
     def _relax(self, state, rng, *, tolerance, recorder):
         return self._run(state, rng, tolerance=tolerance, recorder=recorder, k=kernels(False))
 
@@ -250,11 +274,14 @@ class ClarkeWileyAlgorithm(RelaxationAlgorithm):
                     break
             worst, total = new_worst, new_total
         k.overlap_stats(pos, rad, box, per, pi, pj, 1.0, stats)
+        final = PackingState(rad, pos, box, state.boundary)
+        counters["looser_than_random_addition"] = int(converged
+                                                      and random_addition_shortfall(final) > 0)
         recorder.finish(converged=converged,
                         final_mean_overlap=stats[0] / (NOMINAL_CONTACTS * n),
                         final_max_overlap=stats[1], final_overlap_pairs=int(stats[2]) // 2,
                         counters=counters)
-        return PackingState(rad, pos, box, state.boundary)
+        return final
 
 
 def _mean_pair_overlap(pos, rad, box, periodic, pi, pj) -> float:

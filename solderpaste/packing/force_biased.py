@@ -21,6 +21,13 @@ for equal spheres). After each iteration the outer scale contracts as in Jodreyâ
 ``f_out - f_in <= tolerance f_in``, and is returned with the powder's radii in the box scaled
 by ``1 / min(f_in, f_out)``: no overlap is left.
 
+The contraction rate must exceed 1: at ``tau <= 1`` the first iteration takes the outer scale
+to the inner one, and the packing is the random start with one move (200 equal spheres,
+periodic, tolerance 1e-2: density 0.005 for every ``tau`` from 1e-9 to 1). Above 1 the
+density rises steadily with ``tau`` (0.03 at 1.5, 0.24 at 10, 0.41 at 30, 0.51 at 100, 0.60
+at 1000), and a converged packing looser than random sequential addition is said as
+Jodrey-Tory's is (:func:`~solderpaste.packing.jodrey_tory.contraction_advice`).
+
 The history records per sweep the overlaps of the outer spheres and, as its box and
 density, the box over ``f_out`` (the nominal density).
 
@@ -74,6 +81,7 @@ from solderpaste.packing.jodrey_tory import (
     _place,
     _sep,
     _stale,
+    contraction_advice,
     finish_scaled,
     fit_inside,
     initial_outer_scale,
@@ -123,8 +131,8 @@ class ForceBiasedAlgorithm(RelaxationAlgorithm):
     Parameters
     ----------
     contraction_rate : float [1]
-        ``tau``: per iteration the outer scale shrinks by ``1/tau`` of the initial gap, halved
-        for each decade the gap closed.
+        ``tau`` > 1: per iteration the outer scale shrinks by ``1/tau`` of the initial gap,
+        halved for each decade the gap closed; at ``tau <= 1`` the first iteration closes it.
     force_scale : float [1]
         ``eps``, the scale of the displacements.
     initial_nominal_density : float [1]
@@ -142,11 +150,19 @@ class ForceBiasedAlgorithm(RelaxationAlgorithm):
         "A. Bezrukov, M. Bargiel and D. Stoyan, Part. Part. Syst. Charact. 19 (2002) 111")
     parameters: ClassVar[tuple[Parameter, ...]] = (
         _p("contraction_rate", 3000.0, "tau: iterations per initial gap of the outer scale "
-           "(halved per decade closed)", low=0.0, low_inclusive=False),
+           "(halved per decade closed); at 1 or less the first iteration closes the gap",
+           low=1.0, low_inclusive=False),
         _p("force_scale", 0.5, "eps: the scale of the displacements", low=0.0,
            low_inclusive=False, high=2.0),
         NOMINAL, skin_parameter(0.5),
     )
+
+    def start_advice(self, history) -> str:
+        """A converged packing looser than random sequential addition: the contraction was too
+        fast (or the nominal start too loose) for the particles to rearrange."""
+        return contraction_advice(self, history, "200-500 equal spheres, periodic, pack to "
+                                  "about 0.23, 0.41, 0.50, 0.60 and 0.62 at 10, 30, 100, 1000 "
+                                  "and 3000, the default")
 
     def _relax(self, state, rng, *, tolerance, recorder):
         return self._run(state, rng, tolerance=tolerance, recorder=recorder, k=kernels(False))
@@ -159,7 +175,7 @@ class ForceBiasedAlgorithm(RelaxationAlgorithm):
         n, rad, box, per = state.n_particles, state.radii, state.box, state.periodic
         skin = p["skin"]
         pos = state.centres.copy()
-        f_out = initial_outer_scale(state, p["initial_nominal_density"], skin)
+        f_out = initial_outer_scale(state, p["initial_nominal_density"])
         fit_inside(pos, rad, box, f_out, per)
         stats = np.zeros(4)
         out = np.zeros(1)

@@ -30,6 +30,19 @@ diameter.
 The history records per sweep the overlaps of the outer spheres and, as its box and
 density, the box over ``f_out`` (the nominal density).
 
+The contraction rate must exceed 1: at ``tau <= 1`` the outer scale would close the initial
+gap within one sweep of ``N`` separations, before every particle has been separated once,
+and the packing is little more than the random start shrunk to its closest pair (200 equal
+spheres, periodic, tolerance 1e-2: density 0.0002 at ``tau = 1e-3``, 0.11 at 1). Above 1 the
+density rises steadily with ``tau`` (0.23 at 3, 0.37 at 10, 0.49 at 30, 0.57 at 100, 0.62
+at 1000; ``docs/relaxation.rst``), so no bound separates a fast contraction from a degenerate
+one. Instead a converged packing looser than random sequential addition of equal spheres
+(0.383 [4]_; walls allowed for, see :func:`random_addition_shortfall`) has the counter
+``looser_than_random_addition`` 1, and :meth:`JodreyToryAlgorithm.start_advice` says so and
+what to raise (the studies give it as a
+:class:`~solderpaste.core.relaxation.RelaxationStartWarning`); ``converged`` stays true: the
+stopping rule was met, and the packing is free of overlap.
+
 Walls: a centre is kept at least ``f_out r_i`` from each wall (a separation that would cross
 a wall stops at it). Periodic boxes take the nearest image.
 
@@ -53,6 +66,8 @@ References
    spheres", Phys. Rev. A 32 (1985) 2347–2351.
 .. [3] A. Bezrukov, M. Bargieł and D. Stoyan, "Statistical analysis of simulated random
    packings of spheres", Part. Part. Syst. Charact. 19 (2002) 111–118.
+.. [4] S. Torquato, O. U. Uche and F. H. Stillinger, "Random sequential addition of hard
+   spheres in high Euclidean dimensions", Phys. Rev. E 74 (2006) 061308 (0.38278 in 3-D).
 
 Examples
 --------
@@ -272,33 +287,86 @@ def fit_inside(pos, rad, box, f: float, periodic: bool) -> None:
     pos[:] = margin + pos * ((box - 2.0 * margin) / box)
 
 
-def initial_outer_scale(state: PackingState, nominal_density: float, skin: float) -> float:
+def initial_outer_scale(state: PackingState, nominal_density: float) -> float:
     """The outer scale giving the nominal density ``nominal_density``, capped so that the outer
-    spheres (with the list skin) still fit the box and have unique periodic images."""
+    spheres still fit the box and have unique periodic images.
+
+    The cap is on the outer spheres alone, not on the pair list's reach (the list skin): the
+    cell lists find every pair by its nearest image at any reach. (A cap with the skin,
+    ``side / (4.5 r_max (1 + skin))``, started small periodic boxes and wide powders at a
+    nominal density below what they pack to, which then capped their packing: 0.17 for 30
+    equal spheres, 0.16 for 1000 of a log-normal powder with sigma(ln r) = 0.5, both
+    Jodrey-Tory's, converged; and made the skin change the result.)"""
     import numpy as np
 
     f = (nominal_density / state.packing_density) ** (1.0 / 3.0)
     r_max = float(np.max(state.radii))
     side = float(np.min(state.box))
-    cap = side / (2.0 * r_max) if not state.periodic else side / (4.5 * r_max * (1.0 + skin))
+    cap = side / (2.0 * r_max) if not state.periodic else side / (4.5 * r_max)
     return min(f, cap)
+
+
+def random_addition_shortfall(state: PackingState) -> float:
+    """How far ``state`` falls short of random sequential addition's density [4]_:
+    ``1 - rho_eff / RANDOM_ADDITION_DENSITY``, negative where it is denser.
+
+    ``rho_eff`` is the packing density, in a walled box divided by
+    :math:`\\prod_k (1 - \\bar r / (2 L_k))` for the looser layer at each wall (``r``
+    the mean radius, ``L`` the box): 0.875 and 0.889 for 200 and 300 equal spheres, whose
+    walled packings by Jodrey-Tory are 0.875 and 0.89 of the periodic ones (force-biased:
+    0.85). With it, every walled packing of 2-10 equal spheres at the default contraction
+    (density 0.26-0.52, mostly wall) stays above random addition: 0.41 and more."""
+    import numpy as np
+
+    rho = state.packing_density
+    if not state.periodic:
+        rho /= float(np.prod(1.0 - state.mean_radius / (2.0 * state.box)))
+    return 1.0 - rho / RANDOM_ADDITION_DENSITY
 
 
 def finish_scaled(state: PackingState, pos, f: float, recorder: HistoryRecorder, k, *,
                   converged: bool, counters: dict) -> PackingState:
     """Scale the packing by ``1 / f`` (the powder's radii, box and centres over ``f``), measure
-    its overlaps on a fresh pair list and close the history."""
+    its overlaps on a fresh pair list and close the history. A converged packing looser than
+    random sequential addition (:func:`random_addition_shortfall` > 0) has the counter
+    ``looser_than_random_addition`` 1 (else 0), which :func:`contraction_advice` reads."""
     import numpy as np
 
     centres, box = pos / f, state.box / f
     pi, pj = pair_list(centres, state.radii, box, state.periodic, 1.0, plain=k.plain)
     stats = np.zeros(4)
     k.overlap_stats(centres, state.radii, box, state.periodic, pi, pj, 1.0, stats)
+    final = PackingState(state.radii, centres, box, state.boundary)
+    counters["looser_than_random_addition"] = int(converged
+                                                  and random_addition_shortfall(final) > 0.0)
     recorder.finish(converged=converged,
                     final_mean_overlap=stats[0] / (NOMINAL_CONTACTS * state.n_particles),
                     final_max_overlap=stats[1], final_overlap_pairs=int(stats[2]) // 2,
                     counters=counters)
-    return PackingState(state.radii, centres, box, state.boundary)
+    return final
+
+
+def contraction_advice(algorithm: RelaxationAlgorithm, history, measured: str) -> str:
+    """The :meth:`~solderpaste.core.relaxation.RelaxationAlgorithm.start_advice` of the
+    outer-inner algorithms: where a converged packing ended looser than random sequential
+    addition (the counter ``looser_than_random_addition``), the outer diameter met the inner
+    one before the particles rearranged, and the packing is little more than the random start
+    shrunk to its closest pair; say so, and what to raise. ``measured``: the densities that
+    ``contraction_rate`` gives (an algorithm's own measurements)."""
+    if not history.converged or not history.counters.get("looser_than_random_addition"):
+        return ""
+    p = algorithm._params
+    said = (f"of relaxation {algorithm.name!r} ended looser than spheres placed at random "
+            f"without ever moving (random sequential addition: {RANDOM_ADDITION_DENSITY}; in "
+            "walls allowing for their looser layer): its outer diameter met the inner one "
+            "before the particles rearranged, so each packing is little more than the random "
+            "start shrunk to its closest pair; raise contraction_rate "
+            f"({p['contraction_rate']:g} here; it must exceed 1; {measured})")
+    nominal = p["initial_nominal_density"]
+    if nominal < RANDOM_CLOSE_DENSITY:
+        said += (f" and initial_nominal_density ({nominal:g} here, 1 by default: the packing "
+                 "is no denser than it)")
+    return said
 
 
 def _p(name, default, description, **kw) -> Parameter:
@@ -310,6 +378,13 @@ def skin_parameter(default: float) -> Parameter:
     return _p("skin", default, "pair-list skin: pairs within (1 + skin) of contact are "
               "listed; a particle moving skin r_i from its list position rebuilds the list",
               low=0.0, low_inclusive=False, high=2.0)
+#: The saturation density of the random sequential addition of equal spheres (Torquato,
+#: Uche and Stillinger 2006: 0.38278): spheres placed one by one where they fit, never moved.
+#: A relaxation that ends looser than this has not relaxed.
+RANDOM_ADDITION_DENSITY = 0.383
+#: The random close packing of equal spheres (Scott and Kilgour 1969): a nominal start below
+#: it caps the packing of any powder below it.
+RANDOM_CLOSE_DENSITY = 0.64
 NOMINAL = _p("initial_nominal_density", 1.0, "nominal density of the initial outer spheres "
              "(Jodrey-Tory: above any packing, so they overlap)", low=0.0, low_inclusive=False,
              high=10.0)
@@ -321,9 +396,10 @@ class JodreyToryAlgorithm(RelaxationAlgorithm):
     Parameters
     ----------
     contraction_rate : float [1]
-        ``tau``: per sweep of ``N`` separations the outer scale shrinks by ``1/tau`` of the
-        initial gap ``f_out^0 - f_in^0``, halved for each decade the gap closed. Slower
-        contraction (larger ``tau``) packs denser and takes longer.
+        ``tau`` > 1: per sweep of ``N`` separations the outer scale shrinks by ``1/tau`` of
+        the initial gap ``f_out^0 - f_in^0``, halved for each decade the gap closed. Slower
+        contraction (larger ``tau``) packs denser and takes longer; at ``tau <= 1`` the gap
+        would close within the first sweep.
     initial_nominal_density : float [1]
         The nominal density of the initial outer spheres.
     skin : float [1]
@@ -339,9 +415,17 @@ class JodreyToryAlgorithm(RelaxationAlgorithm):
         "A. Bezrukov, M. Bargiel and D. Stoyan, Part. Part. Syst. Charact. 19 (2002) 111")
     parameters: ClassVar[tuple[Parameter, ...]] = (
         _p("contraction_rate", 1000.0, "tau: sweeps of N separations per initial gap of the "
-           "outer scale (halved per decade closed)", low=0.0, low_inclusive=False),
+           "outer scale (halved per decade closed); at 1 or less the gap closes within the "
+           "first sweep", low=1.0, low_inclusive=False),
         NOMINAL, skin_parameter(1.0),
     )
+
+    def start_advice(self, history) -> str:
+        """A converged packing looser than random sequential addition: the contraction was too
+        fast (or the nominal start too loose) for the particles to rearrange."""
+        return contraction_advice(self, history, "200-500 equal spheres, periodic, pack to "
+                                  "about 0.37, 0.49, 0.57 and 0.62 at 10, 30, 100 and 1000, "
+                                  "the default")
 
     def _relax(self, state, rng, *, tolerance, recorder):
         return self._run(state, rng, tolerance=tolerance, recorder=recorder, k=kernels(False))
@@ -354,7 +438,7 @@ class JodreyToryAlgorithm(RelaxationAlgorithm):
         n, rad, box, per = state.n_particles, state.radii, state.box, state.periodic
         skin = p["skin"]
         pos = state.centres.copy()
-        f_out = initial_outer_scale(state, p["initial_nominal_density"], skin)
+        f_out = initial_outer_scale(state, p["initial_nominal_density"])
         fit_inside(pos, rad, box, f_out, per)
         stats = np.zeros(4)
         out = np.zeros(4)
