@@ -138,6 +138,38 @@ def test_carreau_yasuda_against_mpmath_over_the_float_range(a):
     assert curve.kinks() == (() if a == 2.0 else (0.0,))
 
 
+#: From the smallest subnormal to the largest float, with the ends and both sides of where
+#: lambda rate leaves the floats (at lambda = 10 s) among them.
+FULL_RATES = np.unique(np.concatenate([
+    np.logspace(-323.3, 308.2, 120), [5e-324, 1e-320, 2.3e-308, 1.7e307, 1.8e307, 1.7e308,
+                                      np.finfo(float).max]]))
+
+
+@pytest.mark.parametrize("a", [0.5, 2.0])
+@pytest.mark.parametrize("params", [
+    # shear thinning to eta_inf = 0: at 1.7e308/s eta = 3.5e-213, |ln f| = 490, and
+    # exp(ln f) was off by 400 ulps (9e-14); with n = 0 the weight is subnormal there
+    dict(zero_shear_viscosity=1e4, infinite_shear_viscosity=0.0, power_law_index=0.3),
+    dict(zero_shear_viscosity=1e4, infinite_shear_viscosity=0.0, power_law_index=0.0),
+    dict(zero_shear_viscosity=3e3, infinite_shear_viscosity=1.5, power_law_index=0.35),
+    # shear thickening from eta_0 = 0: 1 - f ~ (1 - n)/a (lambda rate)^a, subnormal at low rates
+    dict(zero_shear_viscosity=0.0, infinite_shear_viscosity=10.0, power_law_index=0.5),
+], ids=["thinning", "n=0", "two-plateaus", "thickening"])
+def test_carreau_is_accurate_to_a_few_ulps_from_the_smallest_to_the_largest_rate(params, a):
+    curve = CarreauCurve(time_constant=10.0, yasuda_exponent=a, **params)
+    eps = np.finfo(float).eps
+    worst = 0.0
+    for stress in (False, True):
+        got = (curve.shear_stress if stress else curve.viscosity)(FULL_RATES)
+        for rate, value in zip(FULL_RATES, got):
+            want = flow_reference.exact(curve, float(rate), stress)
+            if flow_reference.UNDER * 2**53 <= want <= flow_reference.MAX:  # normal floats
+                worst = max(worst, float(_rel(value, want)))
+            else:
+                assert flow_reference.agrees(value, want), (rate, value, want)
+    assert worst <= 4 * eps, worst / eps  # measured 1.9 ulps at most
+
+
 def test_newtonian_is_linear_and_smooth():
     curve = NewtonianCurve(viscosity=2.5)
     np.testing.assert_array_equal(curve.shear_stress([-2.0, 0.0, 4.0]), [-5.0, 0.0, 10.0])

@@ -111,6 +111,22 @@ def test_dimensional_forces_refuse_non_positive_inputs(argument, position, bad):
         thesis.ThesisAsymptote().force_along(*args)
 
 
+@pytest.mark.parametrize("name", ["jeffrey-onishi", "thesis-asymptote"])
+@pytest.mark.parametrize("bad, what", [(np.inf, "positive and finite"), (0.0, "positive"),
+                                       (-1e-6, "positive"), (np.nan, "positive")])
+def test_a_refused_gap_is_told_what_it_must_be(name, bad, what):
+    # inf is positive: "gap = inf ... it must be positive" contradicted itself.
+    model = solderpaste.load("resistance", name)
+    with pytest.raises(ParameterError, match=rf"gap = {bad!r} \[m\] is not allowed .*; it "
+                                             rf"must be {what}\.$"):
+        model.force_along(1e-5, 1e-5, bad, 1.0, 1.0)
+    with pytest.raises(ParameterError, match=r"viscosity = inf .* must be positive and finite"):
+        model.force_across(1e-5, 1e-5, 1e-6, 1.0, np.inf)
+    # a wall's radius may be inf: its message keeps saying so
+    with pytest.raises(ParameterError, match=r"radius_2 = -1.0 .* must be positive \(inf for"):
+        model.force_along(1e-5, -1.0, 1e-6, 1.0, 1.0)
+
+
 def test_dimensional_forces_are_vectorised_over_pairs():
     model = solderpaste.load("resistance", "jeffrey-onishi")
     rng = np.random.default_rng(4)
@@ -244,6 +260,27 @@ def test_equal_radii_limit_of_the_comparison_against_mpmath():
     assert thesis.force_ratio_along(1.0, 0.15) == 1.0
     assert thesis.force_ratio_across(1.0, 0.15) == 1.0
     assert thesis.force_ratio_along(1 - 1e-9, 0.15) == pytest.approx(1.0, abs=1e-15)
+
+
+def test_the_comparison_keeps_its_digits_as_alpha_tends_to_the_cube_root_of_2():
+    # beta = (2 - alpha^3)^(1/3): a rounded alpha^3 leaves 2 - alpha^3 = 1e-12 with three
+    # correct digits at alpha = 2^(1/3) - 1e-12 (Delta was off by 1.2e-9); it is taken
+    # error-free. References: the formulas in mpmath on the same floats.
+    top = math.nextafter(2 ** (1 / 3), 0.0)  # the largest float alpha allowed
+    alphas = [2 ** (1 / 3) - d for d in np.logspace(-15, -3, 40)] + [top, 1.2599, 1.1, 0.9, 0.3]
+    worst = 0.0
+    with mpmath.workdps(60):
+        for alpha in alphas:
+            a = mpmath.mpf(alpha)
+            beta = mpmath.cbrt(2 - a**3)
+            delta = mpmath.mpf(0.15) + 2 - a - beta
+            got_beta = thesis.partner_size_ratio(alpha)
+            got_delta = thesis.equal_distance_gap_ratio(alpha, 0.15)
+            worst = max(worst, float(abs(got_beta / beta - 1)), float(abs(got_delta / delta - 1)))
+    assert worst <= 4 * np.finfo(float).eps   # measured 2.5 ulps
+    # vectorised the same
+    np.testing.assert_array_equal(thesis.partner_size_ratio(np.array(alphas)),
+                                  [thesis.partner_size_ratio(a) for a in alphas])
 
 
 def test_gap_ratio_of_one_or_more_is_outside_the_lubrication_range():

@@ -22,7 +22,8 @@ from solderpaste.viscosity.reference import relative_errors as _relative_errors
 EPS = np.finfo(float).eps
 PHI_MS = (0.524, 0.6, 0.637)
 # log-spaced towards both ends of the domain, plus the points where kernels switch branch
-# (u = 1/2 in log1m_ratio, u = 1/27 i.e. beta = 1/2 in Sengun's bracket) and either side.
+# (u = 1/2 in log1m_ratio, u = 1/27 i.e. beta = 1/2, Sengun's former series/direct switch)
+# and either side; Sengun's present switch, u = 0.512, is in SENGUN_RATIOS below.
 _R = np.logspace(-12, math.log10(0.5), 40)
 RATIOS = np.unique(np.concatenate([
     _R, 1.0 - _R,
@@ -39,8 +40,9 @@ def _errors(model, formula, phi_ms=PHI_MS, ratios=RATIOS, dps=50):
 # Errors observed (max over the grid, relative, ln eta_r): einstein, arrhenius, ball-richmond,
 # mooney, krieger-dougherty, maron-pierce, chong, storms, thomas, power-series and modified-n
 # (n near 1) 1e-16..3e-16; modified-n n=1.5 1e-15 and n=2 2e-15 (expm1 of x = -ln(1-u) near
-# phi_m multiplies the error of x by a x ~ 28); sengun 1.7e-14 (the direct form of the
-# bracket just above beta = 1/2 cancels ~200-fold, 8 bits). All under TOL_LOG = 1e-13.
+# phi_m multiplies the error of x by a x ~ 28); sengun 5e-16 (series up to c = 0.8, the
+# direct form above; see test_sengun_is_accurate_to_ulps_from_1e_300_to_phi_m). All under
+# TOL_LOG = 1e-13.
 @pytest.mark.parametrize("name", [n for n in CASES if n != "frankel-acrivos"])
 def test_log_relative_viscosity_matches_thesis_formula_at_50_digits(name):
     model, formula = CASES[name]
@@ -99,6 +101,56 @@ def test_sengun_dilute_region_keeps_relative_accuracy():
     err_log, _, size = _errors(model, sengun_formula, phi_ms=(0.524,), ratios=ratios, dps=80)
     assert size.min() < 1e-12  # really dilute: ln eta_r ~ (3 pi/32) (phi/phi_m)^(4/3)
     assert err_log.max() <= 1e-14
+
+
+# phi/phi_m from 1e-300 to 1 - 1e-15, denser where the kernel switches (c = 1/3 was the old
+# series/direct switch, c = 0.8 the present one) and where the direct form used to cancel.
+SENGUN_RATIOS = np.unique(np.concatenate([
+    np.logspace(-300, -2, 60), np.linspace(0.01, 0.99, 99), 1.0 - np.logspace(-15, -2, 25),
+    np.linspace(1 / 27, 0.06, 24), [1 / 27 * (1 + 1e-15), 0.03766, 0.0377, 0.512 * (1 - 1e-15),
+                                    0.512, 0.512 * (1 + 1e-15), 1 - 1e-15],
+]))
+
+
+@pytest.mark.parametrize("pm", [0.524, 0.637])
+def test_sengun_is_accurate_to_ulps_from_1e_300_to_phi_m(pm):
+    # Above c = (phi/phi_m)^(1/3) = 1/3 the direct form of the bracket cancelled up to
+    # 200-fold (4.3e-14, 193 ulps, at phi/phi_m = 0.03766); now the series runs to c = 0.8
+    # and the rounding of c is added back. Measured: under 3 ulps. The reference is
+    # (6.12) itself, at enough digits for its own cancellation (~ -log10(phi/phi_m) digits in
+    # the bracket) and for 1 + (eta_r - 1) to hold eta_r - 1 ~ (phi/phi_m)^(4/3).
+    model = cf.SengunProbsteinModel()
+    phi = pm * SENGUN_RATIOS
+    phi = phi[phi < pm]
+    got = model.log_relative_viscosity(phi, pm)         # long arrays: Horner's loop
+    one = [model.log_relative_viscosity(p, pm) for p in phi[::3]]   # scalars: a dot product
+    worst = 0.0
+    for p, lg in [*zip(phi, got), *zip(phi[::3], one)]:
+        with mpmath.workdps(40 + int(-4 / 3 * math.log10(p / pm))):
+            exact = mpmath.log(sengun_formula(M(p), M(pm)))
+            if exact < np.finfo(float).tiny:  # below the normal floats (phi/phi_m < 1e-230)
+                assert abs(M(lg) - exact) <= 2 * M(2.0) ** -1074
+            else:
+                worst = max(worst, float(abs(M(lg) / exact - 1)))
+    assert worst <= 4 * EPS, worst / EPS
+
+
+def test_sengun_cube_root_defect_restores_the_digits_of_c():
+    # c = cbrt(fl(phi/phi_m)) is off by up to an ulp, which the series' condition number (4
+    # to 9) would multiply; c (1 + delta) is (phi/phi_m)^(1/3) to ~1e-32, down to phi/phi_m
+    # = 1e-307 (the residual is taken on values scaled by powers of two; below, phi/phi_m is
+    # a subnormal of few digits, and ln eta_r ~ (phi/phi_m)^(4/3) is 0 in floats anyway).
+    rng = np.random.default_rng(7)
+    phi = np.concatenate([10.0 ** rng.uniform(-307, -0.3, 200), [1e-307, 0.3]])
+    for pm in (0.524, 0.637, 1.0):
+        c = np.cbrt(phi / pm)
+        delta = cf._cube_root_defect(phi, pm, c)
+        with mpmath.workdps(60):
+            for p, ci, d in zip(phi, c, delta):
+                exact = mpmath.cbrt(M(p) / M(pm))
+                assert abs((M(ci) + M(ci) * M(d)) / exact - 1) < mpmath.mpf(10) ** -30
+                assert abs(M(ci) / exact - 1) < 2 * EPS
+    assert cf._cube_root_defect(np.array([0.0]), 0.6, np.array([0.0])).tolist() == [0.0]
 
 
 def test_sengun_bracket_series_matches_its_closed_form():

@@ -251,6 +251,24 @@ def test_phi_at_or_above_phi_m_is_refused_with_its_value(cls):
             model.relative_viscosity([0.1, bad], 0.6)
 
 
+@pytest.mark.parametrize("model, phi, phi_m", [
+    (cf.BallRichmondModel(crowding_factor=1.5), 0.6666666666666667, None),   # limit = phi
+    (cf.BallRichmondModel(crowding_factor=1.5), 0.6666667, None),
+    (cf.BallRichmondModel(crowding_factor=1e3), 0.001, None),
+    (cf.KriegerDoughertyModel(), 0.6000000000000001, 0.6000000000000001),
+    (cf.MaronPierceModel(), 0.52400001, 0.5240000001)])
+def test_the_domain_message_prints_the_limit_in_full(model, phi, phi_m):
+    # a limit printed to 6 digits read "phi = 0.6666666666666667 is outside the domain
+    # 0 <= phi < 0.666667", as if phi were inside; the repr shows why it is not.
+    limit = model.max_solid_fraction(phi_m)
+    assert not phi < limit
+    with pytest.raises(ParameterError) as info:
+        model.relative_viscosity(phi, phi_m)
+    message = str(info.value)
+    assert f"phi = {phi!r} is outside the domain" in message
+    assert re.search(rf"phi < {re.escape(repr(float(limit)))} \(the maximum", message), message
+
+
 @pytest.mark.parametrize("cls", ALL, ids=lambda c: c.name)
 def test_negative_and_nan_phi_are_refused(cls):
     model = cls()

@@ -119,6 +119,8 @@ def checked_quantity(value: Any, name: str, owner: str, units: str, *, allow_inf
     if not ok.all():
         bad = arr[~ok].flat[0] if arr.ndim else float(arr)
         what = "positive" if positive else "finite"
+        if np.isinf(bad) and positive:
+            what = "positive and finite"  # +inf is positive; what it is not is finite
         extra = " (inf for a plane wall)" if allow_inf else ""
         raise ParameterError(
             f"{owner}: {name} = {bad!r} [{units}] is not allowed ({int((~ok).sum())} of "
@@ -485,7 +487,7 @@ class PairResistance(Model):
         if below[bad].flat[0]:
             return ParameterError(
                 f"{owner}: scaled gap xi = {value!r} is below the model's floor min_gap = "
-                f"{floor:g} ({int(bad.sum())} of {bad.size} values): the surfaces touch. Set "
+                f"{floor!r} ({int(bad.sum())} of {bad.size} values): the surfaces touch. Set "
                 "below_min_gap='clamp' to evaluate such gaps at the floor, or pass errors='nan'.")
         return ParameterError(
             f"{owner}: scaled gap xi = {value!r} is not allowed ({int(bad.sum())} of {bad.size} "

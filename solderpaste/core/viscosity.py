@@ -237,7 +237,9 @@ class ViscosityModel(Model):
             allowed = f"{low} phi <= 1"
         else:
             lim = np.broadcast_to(limit, bad.shape)[bad].flat[0]
-            allowed = f"{low} phi < {float(lim):.6g} (the maximum solid fraction of this model)"
+            # repr, not a rounded form: a phi just above the limit must not read as inside
+            # it ("phi = 0.6666666666666667 is outside ... phi < 0.666667").
+            allowed = f"{low} phi < {float(lim)!r} (the maximum solid fraction of this model)"
         return ParameterError(
             f"{what} of {self._owner()}: phi = {value!r} is outside the domain {allowed}"
             f" ({count} of {bad.size} values); pass errors='nan' to get NaN there instead."

@@ -30,6 +30,7 @@ import math
 from typing import ClassVar
 
 from solderpaste.core.errors import ParameterError
+from solderpaste.core.floats import two_product_error
 from solderpaste.core.parameters import Parameter
 from solderpaste.core.resistance import (
     BEYOND_MAX_GAP,
@@ -205,6 +206,11 @@ def partner_size_ratio(alpha):
     ``(2 - alpha^2)^(1/3)``, a misprint: its Figure 6.14 was drawn with the cube.)
     ``0 < alpha < 2^(1/3)``.
 
+    ``2 - alpha^3`` cancels as ``alpha -> 2^(1/3)`` (at ``2^(1/3) - 1e-12`` a rounded cube
+    leaves three correct digits); it is evaluated error-free instead, by
+    :func:`_two_minus_cube`, so ``beta`` keeps full relative accuracy up to the end of the
+    range (tested against mpmath within 1e-15 of ``2^(1/3)``).
+
     Examples
     --------
     >>> round(partner_size_ratio(0.8), 6)
@@ -216,7 +222,24 @@ def partner_size_ratio(alpha):
     if np.any(a >= _ALPHA_MAX):
         raise ParameterError(f"partner_size_ratio: alpha = {float(np.max(a))!r} is not "
                              f"allowed; at equal total volume alpha < 2^(1/3) = {_ALPHA_MAX:.6f}.")
-    return _out(np.cbrt(2.0 - a**3))
+    return _out(np.cbrt(_two_minus_cube(a)))
+
+
+def _two_minus_cube(a):
+    """``2 - a^3`` for floats ``0 < a < 2^(1/3)``, to within about an ulp however close ``a``
+    is to ``2^(1/3)``.
+
+    ``a^2 = p1 + e1`` and ``a p1 = p + e2`` exactly (Dekker's two-product), so
+    ``a^3 = p + e2 + a e1``; ``2 - p`` is exact by Sterbenz' lemma where it cancels
+    (``a >= 1``, ``p`` in [1, 2]), and the small ``e2 + a e1`` is subtracted last. What is
+    lost is the rounding of ``a e1`` and of that sum, below ``2^-105 a^3`` together, against
+    ``2 - a^3 >= 9e-16`` for every float ``a`` below ``2^(1/3)``.
+    """
+    p1 = a * a
+    e1 = two_product_error(a, a, p1)
+    p = a * p1
+    e2 = two_product_error(a, p1, p)
+    return (2.0 - p) - (e2 + a * e1)
 
 
 def equal_distance_gap_ratio(alpha, gap_ratio):

@@ -2,8 +2,9 @@
 power law and Newtonian, each a :class:`~solderpaste.core.flow_curve.FlowCurve`.
 
 Every curve is written so that it stays accurate at both ends of the shear-rate range: sums of
-positive terms only (no cancellation), and the Carreau factor evaluated in log space so that it
-neither overflows at very high rates nor loses digits at very low ones. The parameters have the
+positive terms only (no cancellation), and powers of ``lambda gamma_dot`` that would overflow or
+underflow taken from their logarithm (Cross) or from the exact mantissa and exponent of
+``lambda gamma_dot`` (Carreau, to a few ulps from 5e-324/s to 1.7e308/s). The parameters have the
 same names across curves (``yield_stress``, ``infinite_shear_viscosity``,
 ``zero_shear_viscosity``, ``consistency``, ``power_law_index``, ``time_constant``).
 
@@ -105,6 +106,65 @@ def _log_product(c: float, rate, exponent: float = 1.0):
     return x, log_x, rel
 
 
+#: The largest ``|q|`` that :func:`_product_power` takes: the mantissa's power ``m^q``, ``m`` in
+#: [1/4, 1), stays a normal float.
+_POWER_SAFE = 64.0
+_LN2 = math.log(2.0)
+
+
+def _product_power(c: float, rate, q: float, q_lo: float = 0.0, *, scaled: bool = False):
+    """``(c rate)^(q + q_lo)`` [1] for ``c > 0``, positive finite ``rate`` (an array),
+    ``|q| <= 64`` and ``|q_lo| <= ulp(q)``, to a few ulps wherever it is a float, also where
+    ``c rate`` overflows or underflows (a rate of 1.7e308 times 10 s).
+
+    ``q_lo`` is what an exponent such as ``n - 1`` lost to rounding: at ``|ln(c rate)|`` up
+    to 745 that loss would cost ``|q_lo ln(c rate)|``, up to 40 ulps.
+
+    ``exp(q ln(c rate))`` would multiply the rounding of the logarithm by ``|q ln(c rate)|``
+    (up to 700 ulps); instead ``c rate = m 2^e`` by the exact mantissas and exponents
+    (:func:`numpy.frexp`), ``m = m_c m_r`` in [1/4, 1) with its rounding error from a
+    two-product, and ``e q = t + t_err`` exactly (a two-product again), so
+    ``(c rate)^q = m^q 2^(t - floor t) exp(q dm/m + t_err ln 2) 2^floor(t)``: each factor
+    to an ulp, the last one an exact scaling (:func:`numpy.ldexp`). With ``scaled``, that
+    scaling is left to the caller: ``(y, k)``, the power being ``y 2^k``, ``y`` a normal float
+    (within ``2^+-130``) even where the power is not.
+    """
+    mc, ec = math.frexp(c)
+    mr, er = np.frexp(rate)
+    m = mc * mr
+    dm = two_product_error(mc, mr, m)           # mantissas: no overflow, no underflow
+    e = (er + ec).astype(float)
+    t = e * q
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        t_err = two_product_error(e, q, t)
+        # (below 2^-969 the split is not exact, and exp(t_err ln 2) = 1 there anyway)
+        t_err = np.where(np.abs(t) > 2.0 ** -900, t_err, 0.0)
+        k = np.floor(t)
+        log_x = np.log(m) + _LN2 * e  # to a relative 1e-16: it only multiplies q_lo
+        y = m**q * np.exp2(t - k) * np.exp(q * (dm / m) + _LN2 * t_err + q_lo * log_x)
+        k = np.clip(k, -3000, 3000).astype(np.int64)
+        return (y, k) if scaled else np.ldexp(y, k)
+
+
+def _scaled_term(c: float, weight, weight_exp, rate=None):
+    """``c weight 2^weight_exp`` (times ``rate``) by mantissas and exponents: one rounding
+    per product and an exact scaling, where the product or a factor leaves the floats."""
+    mc, ec = math.frexp(c)
+    mw, ew = np.frexp(weight)
+    mant, expo = mc * mw, ew + ec + weight_exp
+    if rate is not None:
+        mr, er = np.frexp(rate)
+        mant, expo = mant * mr, expo + er
+    return np.ldexp(mant, np.clip(expo, -3000, 3000))
+
+
+def _minus_one_error(n: float) -> float:
+    """``(n - 1) - fl(n - 1)``, exactly (Knuth's two-sum)."""
+    s = n - 1.0
+    b = s - n
+    return (n - (s - b)) + (-1.0 - b)
+
+
 def _scaled_power(k: float, rate, n: float):
     """``k rate^n`` on positive rates: 0 for ``k = 0`` (not ``0 * inf``), and from logs where
     ``rate^n`` or the product overflows or underflows (a consistency of 1e-6 with
@@ -121,14 +181,17 @@ def _scaled_power(k: float, rate, n: float):
     return out
 
 
-def _between(low: float, high: float, weight, log_weight, rate=None):
+def _between(low: float, high: float, weight, log_weight, rate=None, weight_exp=None):
     """``(low + (high - low) w)``, times ``rate`` where one is given, for ``low <= high`` and a
     weight ``w >= 0`` (``log_weight`` its logarithm): a sum of non-negative terms, so no digits
     are lost however far apart the two plateaus are. Directly where every step is a normal
-    float; from logs where one overflows or underflows (a weight of 1e-320, or a viscosity
-    beyond the floats whose stress is not), so nothing is lost there either."""
+    float; where one overflows or underflows (a weight of 1e-320, or a viscosity beyond the
+    floats whose stress is not) from ``weight_exp``, the weight then being
+    ``weight 2^weight_exp`` with ``weight`` a normal float (an exact scaling, to an ulp), or
+    else from logs (whose rounding ``exp`` multiplies by the size of the logarithm)."""
     with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
-        weight = np.asarray(weight, dtype=float)
+        mantissa = np.asarray(weight, dtype=float)
+        weight = mantissa if weight_exp is None else np.ldexp(mantissa, weight_exp)
         term = (high - low) * weight
         out = low + term
         if rate is not None:
@@ -145,6 +208,13 @@ def _between(low: float, high: float, weight, log_weight, rate=None):
             log_scale = 0.0 if rate is None else np.log(rate[off])
             out[off] = base + (np.exp(math.log(high - low) + log_weight[off] + log_scale)
                                if high > low else 0.0)
+            if high > low and weight_exp is not None:
+                exact = off & _normal(mantissa) & (mantissa > 0.0)
+                if exact.any():
+                    base = low if rate is None else low * rate[exact]
+                    out[exact] = base + _scaled_term(high - low, mantissa[exact],
+                                                     weight_exp[exact],
+                                                     None if rate is None else rate[exact])
     return out
 
 
@@ -447,12 +517,19 @@ class CarreauCurve(FlowCurve):
                \\left[1 + (\\lambda\\dot\\gamma)^a\\right]^{(n-1)/a},
         \\qquad \\tau = \\eta\\dot\\gamma
 
-    The bracket is evaluated as ``exp((n - 1)/a * log(1 + exp(a log(lambda gamma_dot))))``
-    (``numpy.logaddexp``): it neither overflows when ``(lambda gamma_dot)^a`` exceeds the
-    largest float, where the factor is still representable (``(lambda gamma_dot)^(n-1)``), nor
-    loses digits as ``lambda gamma_dot -> 0``. A shear-thickening curve (``eta_0 < eta_inf``,
-    allowed for ``n <= 1`` only: with ``n > 1`` its viscosity would turn negative) is summed
-    from ``eta_0`` up, with ``1 - f`` from ``expm1``, so no digits are lost there either.
+    The bracket ``f`` is never ``exp`` of a large logarithm (which would multiply the
+    logarithm's rounding by its size, 400 ulps at a rate of 1.7e308/s): ``y = (lambda
+    gamma_dot)^a`` comes from the exact mantissa and exponent of ``lambda gamma_dot``, then
+    ``f = exp((n-1)/a log1p(y))`` for ``y <= 1`` and ``f = (lambda gamma_dot)^(n-1)
+    exp((n-1)/a log1p(1/y))`` above, with the scale kept apart as a power of two, so that
+    nothing overflows where the factor is representable, nor underflows on the way, and
+    nothing is lost as ``lambda gamma_dot -> 0``. A shear-thickening curve (``eta_0 <
+    eta_inf``, allowed for ``n <= 1`` only: with ``n > 1`` its viscosity would turn negative)
+    is summed from ``eta_0`` up, with ``1 - f`` from ``expm1``, so no digits are lost there
+    either. Measured against mpmath over rates from 5e-324/s to 1.7e308/s: within 2 ulps for
+    ``a`` in {0.5, 2} (viscosity and stress), 4 ulps at ``a = 0.1``: the rounding of ``y`` is
+    multiplied by ``|n - 1|/a``. Outside ``2^-60 <= a <= 64``, ``|n - 1| <= 64`` the bracket
+    is taken from its logarithm, and its error grows with ``|ln f|`` (about ``|ln f|`` ulps).
 
     Parameters
     ----------
@@ -515,16 +592,70 @@ class CarreauCurve(FlowCurve):
             # (ln(1 + x^a))/a first: (n - 1)/a alone may overflow where the bracket is 0.
             return (n - 1.0) * (np.logaddexp(0.0, a * log_x) / a)
 
+    def _accurate_path(self) -> bool:
+        """Whether :meth:`_scaled_factor` applies: ``lambda > 0``, ``n != 1``, ``2^-60 <= a
+        <= 64`` and ``|n - 1| <= 64`` (the powers of :func:`_product_power`)."""
+        a, n = self.yasuda_exponent, self.power_law_index
+        return (self.time_constant > 0.0 and n != 1.0 and 2.0 ** -60 <= a <= _POWER_SAFE
+                and abs(n - 1.0) <= _POWER_SAFE)
+
+    def _scaled_factor(self, rate, log_x):
+        """``(f, k, ln f, g, g_k, small)``: ``f 2^k = [1 + y]^((n-1)/a)``, ``y = (lambda
+        rate)^a``, with ``f`` a normal float, and ``g 2^g_k = ln(1 + y)/a`` where ``small``
+        (``y <= 1``).
+
+        ``exp(ln f)`` alone would carry the rounding of ``ln f`` times ``|ln f|`` (400 ulps at
+        ``|ln f| = 500``, a rate of 1.7e308/s). Instead ``y`` is taken to a few ulps from the
+        exact scaling of ``lambda rate`` (:func:`_product_power`); then
+        ``f = exp((n-1) ln(1 + y)/a)`` where ``y <= 1`` (an exponent of at most
+        ``|n-1|/a ln 2``), and ``f = (lambda rate)^(n-1) exp((n-1) ln(1 + 1/y)/a)`` above,
+        the power again from :func:`_product_power`, with the rounding of ``n - 1`` added
+        back. No large logarithm is exponentiated, and nothing overflows or underflows on the
+        way (``k`` carries the scale). ``ln f`` is for the sums that still go through logs.
+        """
+        a, n, lam = self.yasuda_exponent, self.power_law_index, self.time_constant
+        log_f = self._log_factor(log_x)
+        y_m, y_k = _product_power(lam, rate, a, scaled=True)
+        y = np.ldexp(y_m, y_k)
+        small = y <= 1.0
+        f, k = np.exp(log_f), np.zeros(np.shape(y), dtype=np.int64)
+        g = np.log1p(np.where(small, y, 0.0)) / a
+        g_k = np.zeros_like(k)
+        # below 2^-60, ln(1 + y) = y to the last bit: y's own scale, no underflow
+        below = small & (y < 2.0 ** -60)
+        g[below], g_k[below] = y_m[below] / a, y_k[below]
+        log_f[small] = (n - 1.0) * np.ldexp(g[small], g_k[small])
+        f[small] = np.exp(log_f[small])
+        big = ~small
+        if big.any():
+            f_m, f_k = _product_power(lam, rate[big], n - 1.0, _minus_one_error(n), scaled=True)
+            f[big] = f_m * np.exp((n - 1.0) * (np.log1p(1.0 / y[big]) / a))
+            k[big] = f_k
+        return f, k, log_f, g, g_k, small
+
     def _viscosity(self, rate, times=None):
         eta_0, eta_inf = self.zero_shear_viscosity, self.infinite_shear_viscosity
+        n = self.power_law_index
         log_x = _log_product(self.time_constant, rate, self.yasuda_exponent)[1]
-        log_f = self._log_factor(log_x)
-        with np.errstate(over="ignore", under="ignore", divide="ignore"):
+        with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+            accurate = self._accurate_path()
+            if accurate:
+                f, k, log_f, g, g_k, small = self._scaled_factor(rate, log_x)
+            else:
+                log_f = self._log_factor(log_x)
+                f, k = np.exp(log_f), None
             if eta_0 >= eta_inf:  # eta_inf + (eta_0 - eta_inf) f
-                return _between(eta_inf, eta_0, np.exp(log_f), log_f, times)
+                return _between(eta_inf, eta_0, f, log_f, times, weight_exp=k)
             # eta_0 < eta_inf and n <= 1 (checked): eta_0 + (eta_inf - eta_0)(1 - f)
             rest = -np.expm1(log_f)
-            log_rest = np.log(rest)
+            rest_k = None
+            if accurate:
+                # 1 - f = (1 - n) ln(1 + y)/a to the last bit where |ln f| < 2^-60: scaled
+                rest_k = np.zeros_like(k)
+                linear = small & (np.abs(log_f) < 2.0 ** -60)
+                m_n, e_n = math.frexp(1.0 - n)
+                rest[linear], rest_k[linear] = m_n * g[linear], g_k[linear] + e_n
+            log_rest = np.log(rest) if rest_k is None else np.log(rest) + _LN2 * rest_k
             # 1 - f below the normal floats: ln(1 - f) = ln(-ln f) = ln(1 - n) + ln(z) - ln(a),
             # z = ln(1 + x^a), and ln z = a ln x where z is below the normal floats. That
             # holds where ln f itself underflowed to 0 (lambda rate = 0.1 * 5e-324/s: lambda
@@ -539,7 +670,7 @@ class CarreauCurve(FlowCurve):
                 z = np.logaddexp(0.0, a_log_x)
                 log_z = np.where(z >= _TINY, np.log(np.maximum(z, _TINY)), a_log_x)
                 log_rest[tiny] = math.log1p(-self.power_law_index) + log_z - math.log(a)
-            return _between(eta_0, eta_inf, rest, log_rest, times)
+            return _between(eta_0, eta_inf, rest, log_rest, times, weight_exp=rest_k)
 
     def _shear_stress(self, rate):
         # With n > 1 the viscosity may overflow where the stress, eta rate, does not: the

@@ -514,24 +514,70 @@ class FrankelAcrivosModel(ViscosityModel):
 # Coefficients (k - 2)/(k + 1), k = 3, 4, ..., of the Maclaurin series in c = beta/(1 + beta)
 # of Sengun's bracket: B = sum_k (k - 2)/(k + 1) c^k. (In beta the same series reads
 # sum_{k>=3} (-1)^(k+1) (1/2 - 3/(k(k+1))) beta^k; in c it converges faster, c < beta.)
-_SENGUN_SERIES = np.array([(k - 2.0) / (k + 1.0) for k in range(3, 3 + 64)])
-# The series is used for beta < 1/2, i.e. c < 1/3; above it the direct form loses at most
-# log2(12/beta^3) ~ 7 bits to cancellation.
-_SENGUN_C_SWITCH = 1.0 / 3.0
+_SENGUN_SERIES = np.array([(k - 2.0) / (k + 1.0) for k in range(3, 3 + 192)])
+# The series is used for c < 0.8 (phi/phi_m < 0.512, at most 188 terms); above it the direct
+# form's largest term is at most 5.4 times the bracket, and it loses at most 2.5 ulps. (Below,
+# the direct form cancelled up to 200-fold at c = 1/3 and 20-fold at c = 0.6.)
+_SENGUN_C_SWITCH = 0.8
+
+
+def _sengun_terms(cmax: float) -> int:
+    """Terms enough for ``c <= cmax``: the tail after ``N`` of them is below
+    ``c^N/(1 - c)``, against a leading term 1/4, so ``4 cmax^N/(1 - cmax) < 2^-56``."""
+    need = (56.0 * math.log(2.0) + math.log(4.0 / (1.0 - cmax))) / -math.log(cmax)
+    return min(len(_SENGUN_SERIES), math.ceil(need))
+
+
+# Classes of c, each summed with the terms its upper end needs (37, 59, 96, 188): a point's
+# value depends on its own c only, not on the others it is evaluated with.
+_SENGUN_CLASSES = tuple((hi, _sengun_terms(hi)) for hi in (1.0 / 3.0, 0.5, 0.65, 0.8))
 
 
 def _sengun_bracket_series(c):
-    """``B / c^3`` by Horner on the series, with just enough terms for the largest ``c``:
-    the tail after ``N`` terms is below ``1.5 c^N``, against a leading term 1/4."""
-    cmax = float(np.max(c)) if c.size else 0.0
-    if cmax <= 0.0:
-        return np.full_like(c, _SENGUN_SERIES[0])
-    terms = min(len(_SENGUN_SERIES), max(1, math.ceil(-59.0 * math.log(2.0) / math.log(cmax))))
-    acc = np.full_like(c, _SENGUN_SERIES[terms - 1])
-    for a in _SENGUN_SERIES[terms - 2::-1]:
-        acc *= c
-        acc += a
-    return acc
+    """``B / c^3`` by Horner on the series, for ``0 <= c < 0.8``, with the terms of the
+    class of ``c`` (:data:`_SENGUN_CLASSES`). The terms are positive: no cancellation, and
+    Horner's roundings stay within about an ulp (1.6 ulps at worst, measured)."""
+    out = np.empty_like(c)
+    lo = -np.inf
+    for hi, terms in _SENGUN_CLASSES:
+        where = (c >= lo) & (c < hi) if hi < _SENGUN_C_SWITCH else c >= lo
+        lo = hi
+        if not where.any():
+            continue
+        x = c[where]
+        acc = np.full_like(x, _SENGUN_SERIES[terms - 1])
+        for a in _SENGUN_SERIES[terms - 2::-1]:
+            acc *= x
+            acc += a
+        out[where] = acc
+    return out
+
+
+def _cube_root_defect(phi, phi_m, c):
+    """``delta`` with ``(phi/phi_m)^(1/3) = c (1 + delta)`` to first order, for the float
+    ``c = cbrt(fl(phi/phi_m))`` (two roundings: ``|delta|`` up to about 1e-16).
+
+    ``delta = r/3`` for the residual ``r = (phi - phi_m c^3)/(phi_m c^3)``, which is taken
+    error-free: ``c``, ``phi_m`` and ``phi`` are first scaled by exact powers of two
+    (``c = m 2^e``, ``phi_m = p 2^f``, ``phi 2^(-3e - f)``, all of order one, so nothing
+    underflows even at ``phi = 1e-300``), ``m^3 = t + t_e + s_e m`` and ``p t = q + q_e`` by
+    Dekker's two-product, and ``phi' - q`` is exact (Sterbenz: ``q`` is within ulps of
+    ``phi'``). Where ``c = 0``, ``delta = 0``.
+    """
+    phi, phi_m, c = np.broadcast_arrays(np.asarray(phi, dtype=float),
+                                        np.asarray(phi_m, dtype=float), c)
+    m, e = np.frexp(c)
+    p, f = np.frexp(phi_m)
+    scaled = np.ldexp(phi, -3 * e - f)
+    sq = m * m
+    sq_e = two_product_error(m, m, sq)
+    t = sq * m
+    t_e = two_product_error(sq, m, t)
+    q = p * t
+    q_e = two_product_error(p, t, q)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        r = ((scaled - q) - q_e - p * (t_e + sq_e * m)) / q
+    return np.where(c > 0.0, r / 3.0, 0.0)
 
 
 class SengunProbsteinModel(ViscosityModel):
@@ -557,11 +603,17 @@ class SengunProbsteinModel(ViscosityModel):
     Numerics: with :math:`c = (\phi/\phi_m)^{1/3}`, :math:`\beta/(\beta+1) = c` exactly and
     :math:`\beta = c(1 + c + c^2)/(1 - \phi/\phi_m)`, accurate as :math:`\phi \to \phi_m`.
     The bracket :math:`B(\beta) \approx \beta^3/4` cancels catastrophically for dilute
-    suspensions (its two terms are near 3 each); for :math:`\beta < 1/2` it is summed from
+    suspensions (its two terms are near 3 each), and still 200-fold at :math:`c = 1/3`, 20-fold
+    at :math:`c = 0.6`; for :math:`c < 0.8` (:math:`\phi/\phi_m < 0.512`) it is summed from
     its series :math:`B = \sum_{k\ge 3} (-1)^{k+1}(1/2 - 3/(k(k+1)))\,\beta^k
-    = \sum_{k\ge3} \frac{k-2}{k+1} c^k`, above as
-    :math:`\beta + 3 + c/2 - (3/c)\ln(1+\beta)`; ``log_relative_viscosity`` is ``log1p`` of
-    the increment, so it keeps full relative accuracy down to :math:`\phi \to 0`.
+    = \sum_{k\ge3} \frac{k-2}{k+1} c^k` (positive terms, at most 188 of them), with the
+    rounding of :math:`c` itself added back to first order (the series' condition number
+    with respect to :math:`c` is 4 to 9); above, where its largest term is at most 5.4 times
+    it, as :math:`\beta + 3 + c/2 - (3/c)\ln(1+\beta)`. ``log_relative_viscosity`` is
+    ``log1p`` of the increment. Measured against the formula in mpmath on a dense grid of
+    :math:`\phi/\phi_m` from 1e-300 to :math:`1 - 10^{-15}`: within 3 ulps of
+    :math:`\ln\eta_r` everywhere (where it is a normal float: below
+    :math:`\phi/\phi_m \approx 10^{-230}` it underflows).
 
     Parameters
     ----------
@@ -624,21 +676,41 @@ class SengunProbsteinModel(ViscosityModel):
         return packing_density / self._params["fluidity_ratio"]
 
     def _increment(self, phi, phi_m):
-        """``eta_r - 1``."""
+        """``eta_r - 1 = C_1 (3 pi/8) c B``.
+
+        Where the series is used, ``c B`` is a function of ``c`` alone whose condition number
+        is 4 as ``c -> 0`` and 9 at ``c = 0.8``: the rounding of ``c = cbrt(phi/phi_m)``
+        (up to an ulp) would cost that many ulps. It is added back to first order,
+        ``d(c B)/dc = c^3/(1 - c)^2``, from :func:`_cube_root_defect`. (The direct form,
+        where ``beta`` comes from the exact ``1 - phi/phi_m``, is far less sensitive to
+        ``c``.)
+        """
         c, beta = _cube_root_beta(phi, phi_m)
         dilute = c < _SENGUN_C_SWITCH
         if dilute.all():
-            bracket = _sengun_bracket_series(c)
-            bracket *= c * c * c
+            out = self._series_cb(c, _cube_root_defect(phi, phi_m, c))
         else:
             with np.errstate(divide="ignore", invalid="ignore"):  # c = 0 is in `dilute`
-                bracket = self._direct_bracket(c, beta)
+                out = self._direct_bracket(c, beta)
+            out *= c
             if dilute.any():
+                phi_d, pm_d = np.broadcast_arrays(phi, phi_m)
                 cd = c[dilute]
-                bracket[dilute] = _sengun_bracket_series(cd) * (cd * cd * cd)
-        bracket *= c
-        bracket *= self._params["coefficient"] * (3.0 * math.pi / 8.0)
-        return bracket
+                out[dilute] = self._series_cb(
+                    cd, _cube_root_defect(phi_d[dilute], pm_d[dilute], cd))
+        out *= self._params["coefficient"] * (3.0 * math.pi / 8.0)
+        return out
+
+    @staticmethod
+    def _series_cb(c, delta):
+        """``c B`` from the series at ``c (1 + delta)``: ``c B(c) + c^4/(1 - c)^2 delta``."""
+        c3 = c * c * c
+        out = _sengun_bracket_series(c)
+        out *= c3
+        out *= c
+        with np.errstate(under="ignore"):
+            out += (c3 * c) / ((1.0 - c) * (1.0 - c)) * delta
+        return out
 
     @staticmethod
     def _direct_bracket(c, beta):
