@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import solderpaste
-from solderpaste.core.errors import ParameterError
+from solderpaste.core.errors import ParameterError, SolderpasteError
 from solderpaste.core.relaxation import PackingState, generate_collective
 from solderpaste.packing._kernels import LISTED, CellGrid
 from solderpaste.packing.reference import _grow, relax_reference
@@ -565,6 +565,20 @@ def test_bad_relax_options_are_refused(kw, match):
 def test_the_printed_grow_caps_must_be_four():
     with pytest.raises(ParameterError, match="grow_gap_caps"):
         RelocationAlgorithm(grow_gap_caps=(0.1, 0.2))
+
+
+@pytest.mark.parametrize("params", [{"grow_divisor": 0.01}, {"grow_divisor": 0.99},
+                                    {"grow_gap_caps": (1.0, 2.0, 3.0, 4.0)}])
+def test_a_grow_that_could_more_than_double_a_particle_is_refused(params):
+    # At grow_divisor = 0.01, 200 equal spheres ended at a "density" of 1.38, deep in each
+    # other, and only a convergence warning said anything.
+    with pytest.raises(ParameterError, match=r"grow_divisor.*at most 1 is allowed"):
+        RelocationAlgorithm(**params)
+    RelocationAlgorithm(grow_divisor=1.0)  # doubling at most: allowed
+    scene = {"study": "packing", "models": {"distribution": "equal", "relaxation": {
+        "name": "relocation", **params}}, "parameters": {"n_particles": 50}}
+    with pytest.raises(SolderpasteError, match="grow_divisor"):
+        solderpaste.run(scene)
 
 
 def test_two_particles_give_finite_values_and_say_whether_they_converged():

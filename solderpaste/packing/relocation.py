@@ -125,6 +125,11 @@ from solderpaste.core.relaxation import (
 __all__ = ["RelocationAlgorithm", "expansion_shrink", "grow_error", "scales_centres"]
 
 
+#: The most radii one 'grow' may add to a particle: ``sum(grow_gap_caps) / grow_divisor``
+#: must not exceed it (see :meth:`RelocationAlgorithm._check_parameters`).
+GROW_MOST = 1.0
+
+
 def expansion_shrink(mean_overlap: float, params: dict) -> float:
     """Appendix 1 ``check``: the shrink factor ``s`` (the box grows by ``1/s``) for the mean
     relative overlap ``mean_overlap`` [1], bounded so that the box grows by at most
@@ -314,6 +319,17 @@ class RelocationAlgorithm(RelaxationAlgorithm):
             raise ParameterError(f"{self._owner()}: parameter 'grow_gap_caps' = {list(caps)} "
                                  "is not allowed; it must be four gaps in radii (Appendix 1: "
                                  "0.1, 0.2, 0.3, 0.4).")
+        # One 'grow' adds at most sum(caps)/divisor radii (0.24 in Appendix 1). Beyond one
+        # radius a grow outruns the relaxation: at grow_divisor = 0.01, 200 equal spheres
+        # ended at a "density" of 1.38 (51 at 1e-6), deep in each other, with nothing said.
+        most = float(sum(caps)) / self._params["grow_divisor"]
+        if most > GROW_MOST:
+            raise ParameterError(
+                f"{self._owner()}: parameters grow_gap_caps = {list(caps)} and grow_divisor = "
+                f"{self._params['grow_divisor']!r} are not allowed together: one 'grow' could "
+                f"add sum(grow_gap_caps)/grow_divisor = {most:.4g} radii to a particle, and at "
+                f"most {GROW_MOST:g} is allowed (a particle at most doubles per grow; Appendix "
+                "1: 1.0/4.2 = 0.24); raise grow_divisor or lower the caps.")
 
     def expected_sweeps(self, state: PackingState) -> int:
         p = self._params
