@@ -252,3 +252,21 @@ def test_each_process_loads_an_algorithms_kernels_before_it_times_a_packing(monk
     sizes.clear()
     solderpaste.run(scene)  # this process has them now
     assert sizes == [(30, "walls"), (30, "walls")]
+
+
+def test_the_sweep_figure_is_drawn_against_the_swept_parameter_without_the_spread():
+    # Without radius_relative_std among the outputs the density figure put "grid point"
+    # 0, 1, ... on its x axis under a title about the size dispersion.
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from solderpaste.plot.packing import plot_sweep_density
+
+    scene = sweep_scene()
+    scene["models"]["distribution"] = [{"name": "normal", "mean": 1.0, "std": [0.05, 0.1]}]
+    scene["outputs"] = {"variables": ["packing_density"]}
+    ds = solderpaste.run(scene)
+    fig = plot_sweep_density(ds)
+    ax = fig.axes[0]
+    assert "grid point" not in ax.get_xlabel() and "[m]" in ax.get_xlabel()
+    np.testing.assert_allclose(ax.lines[0].get_xdata(), [0.05, 0.1])

@@ -157,8 +157,12 @@ def _series(ds, var):
                 if "radius_relative_std" in ds else None
             if other:
                 stacked = sub.stack(point=other).transpose("point", "seed")
-                x = (spread.stack(point=other).transpose("point", "seed").mean("seed").values
-                     if spread is not None else np.arange(stacked.sizes["point"]))
+                if spread is not None:
+                    x = spread.stack(point=other).transpose("point", "seed").mean("seed").values
+                elif len(other) == 1:  # the swept parameter itself (e.g. std)
+                    x = np.asarray(ds[other[0]].values, dtype=float)
+                else:
+                    x = np.arange(stacked.sizes["point"], dtype=float)
                 y = stacked.values
             else:
                 x = np.array([float(spread.mean()) if spread is not None else 0.0])
@@ -178,8 +182,13 @@ def _plot_sweep(ds, name: str, title: str):
         return _finish(fig, ax, ds, title)
     for label, x, mean, std in _series(ds, ds[name]):
         ax.errorbar(x, mean, yerr=std, fmt="o-", ms=4, capsize=3, label=label)
-    ax.set_xlabel("relative standard deviation of the radii [1]" if "radius_relative_std" in ds
-                  else "grid point")
+    other = [d for d in ds[name].dims if d not in ("distribution", "seed", "n_particles")]
+    if "radius_relative_std" in ds:
+        ax.set_xlabel("relative standard deviation of the radii [1]")
+    elif len(other) == 1:
+        ax.set_xlabel(_label(ds[other[0]]))
+    else:
+        ax.set_xlabel("grid point (add radius_relative_std to the outputs for the spread)")
     ax.set_ylabel(_label(ds[name]))
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)

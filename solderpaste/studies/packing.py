@@ -436,8 +436,10 @@ class PackingStudy(Study):
         _o("overlap_count", "1", "overlaps met by the sweep",
            "overlapping neighbours met, each pair from both sides"),
         _o("box_size", "m", "box size after the sweep", ""),
-        _o("sweep_packing_density", "1", "packing density after the sweep",
-           "with the sampled radii"),
+        _o("sweep_packing_density", "1", "packing density after the sweep, sampled radii",
+           "(5.22) with the radii as sampled: the box's history, so its last value is "
+           "powder_packing_density's, not packing_density's (which has the radii 'grow' "
+           "enlarged)"),
         _o("elapsed_time", "s", "time since the relaxation started", ""),
         _O_WALL, _O_ERR, _O_SWEEPS, _O_CONV,
     )
