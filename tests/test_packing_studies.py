@@ -270,3 +270,19 @@ def test_the_sweep_figure_is_drawn_against_the_swept_parameter_without_the_sprea
     ax = fig.axes[0]
     assert "grid point" not in ax.get_xlabel() and "[m]" in ax.get_xlabel()
     np.testing.assert_allclose(ax.lines[0].get_xdata(), [0.05, 0.1])
+
+
+def test_the_contact_histogram_keeps_each_swept_powder_apart():
+    # It pooled every std and particle number of a powder into one bar series.
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from solderpaste.plot.packing import plot_sweep_contact_histogram
+
+    scene = sweep_scene()
+    scene["models"]["distribution"] = [{"name": "normal", "mean": 1.0, "std": [0.05, 0.1]}]
+    scene["outputs"] = {"variables": ["contact_frequency"]}
+    ds = solderpaste.run(scene)
+    fig = plot_sweep_contact_histogram(ds)
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert len(labels) == 2 and labels[0].endswith("std=0.05") and labels[1].endswith("std=0.1")

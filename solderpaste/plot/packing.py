@@ -236,16 +236,30 @@ def plot_sweep_contact_histogram(ds):
     if "contact_frequency" not in ds:
         _missing(ax, "contact_frequency")
         return _finish(fig, ax, ds, "contact number histograms")
+    import itertools
+
+    import numpy as np
+
     var = ds["contact_frequency"]
+    # The seeds of one powder are pooled; every other grid dimension (a swept std, the
+    # particle number) is a powder of its own and gets its own bars.
+    var = var.sum("seed", min_count=1) if "seed" in var.dims else var
     other = [d for d in var.dims if d not in ("distribution", "contacts")]
     k = ds["contacts"].values
-    dists = list(ds["distribution"].values)
-    width = 0.8 / max(len(dists), 1)
-    for i, dist in enumerate(dists):
-        sub = var.sel(distribution=dist).sum(other) if other else var.sel(distribution=dist)
-        freq = sub.values.astype(float)
-        ax.bar(k + (i - (len(dists) - 1) / 2) * width, 100.0 * freq / max(freq.sum(), 1.0),
-               width, label=str(dist))
+    series = []
+    for dist in ds["distribution"].values:
+        for point in itertools.product(*(range(var.sizes[d]) for d in other)):
+            sub = var.sel(distribution=dist).isel(dict(zip(other, point)))
+            freq = np.nan_to_num(sub.values.astype(float))
+            if freq.sum() > 0:  # NaN: a value this powder does not take
+                label = ", ".join([str(dist)] + [f"{d}={ds[d].values[i]:g}"
+                                                 for d, i in zip(other, point)
+                                                 if var.sizes[d] > 1])
+                series.append((label, freq))
+    width = 0.8 / max(len(series), 1)
+    for i, (label, freq) in enumerate(series):
+        ax.bar(k + (i - (len(series) - 1) / 2) * width, 100.0 * freq / freq.sum(), width,
+               label=label)
     ax.set_xlabel(_label(ds["contacts"]))
     ax.set_ylabel("particles [%]")
     ax.legend(fontsize=7)
