@@ -78,7 +78,7 @@ def test_the_same_scene_gives_the_same_packing():
 
 def test_the_aperture_box_has_the_aperture_proportions():
     ds = solderpaste.run(packing_scene(box_shape=[0.25, 1.5, 0.15], n_particles=600,
-                                       core_margin=2.0))
+                                       core_margin=1.25))  # the core: 4.4 radii wide
     box = ds["box"].values
     np.testing.assert_allclose(box / box[0], [1.0, 6.0, 0.6], rtol=1e-12)
     assert float(ds["wall_density_deficit"]) > 0.02  # narrow walls: well below the core
@@ -286,3 +286,22 @@ def test_the_contact_histogram_keeps_each_swept_powder_apart():
     fig = plot_sweep_contact_histogram(ds)
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert len(labels) == 2 and labels[0].endswith("std=0.05") and labels[1].endswith("std=0.1")
+
+
+def test_a_powder_that_fixes_a_swept_parameter_sits_at_its_own_value():
+    # A normal powder of std 0.1 beside one sweeping std over [0.05, 0.2] was copied to 0.05
+    # and 0.2, values it does not have; equal spheres, which have no std, fill the dimension.
+    scene = sweep_scene()
+    scene["models"]["distribution"] = [
+        {"name": "normal", "mean": 1.0, "std": 0.1, "label": "fixed"},
+        {"name": "normal", "mean": 1.0, "std": [0.05, 0.2], "label": "swept"},
+        {"name": "equal", "radius": 1.0, "label": "equal"}]
+    scene["parameters"]["seeds"] = 1
+    scene["outputs"] = {"variables": ["packing_density"]}
+    ds = solderpaste.run(scene)
+    rho = ds["packing_density"].isel(n_particles=0, seed=0)
+    assert ds["std"].values.tolist() == [0.05, 0.1, 0.2]
+    finite = {d: np.isfinite(rho.sel(distribution=d).values).tolist()
+              for d in ("fixed", "swept", "equal")}
+    assert finite == {"fixed": [False, True, False], "swept": [True, False, True],
+                      "equal": [True, True, True]}

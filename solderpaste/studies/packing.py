@@ -587,6 +587,31 @@ def _union_sweeps(choices, reg) -> dict[str, tuple[list[Any], Parameter]]:
     return dims
 
 
+def _fixed_places(choices, dims, reg) -> list[dict[str, Any]]:
+    """For each powder, the value it has, unswept, of each swept dimension's parameter (given
+    in the scene or its default), added to that dimension's values: a normal powder of
+    std 0.1 beside one sweeping std over [0.05, 0.2] sits at std = 0.1 (NaN at the others),
+    not copied to 0.05 and 0.2. A powder without the parameter (equal spheres against std)
+    has none: it is the same at every value, and its packings fill the whole dimension."""
+    places: list[dict[str, Any]] = []
+    for choice in choices:
+        own = {}
+        names = {p.name for p in reg.load_class(choice.kind, choice.name).parameters}
+        unswept = [key for key in dims if key in names and key not in choice.sweeps]
+        if unswept:
+            fixed = {k: v for k, v in choice.params.items() if k not in choice.sweeps}
+            sweeps = choice.sweeps
+            model = reg.load(choice.kind, choice.name, **fixed, **{
+                k: sw.values[0] for k, sw in sweeps.items()})
+            for key in unswept:
+                own[key] = model.params[key]
+                values, spec = dims[key]
+                if own[key] not in values:
+                    dims[key] = (sorted(set(values) | {own[key]}), spec)
+        places.append(own)
+    return places
+
+
 class PackingSweep(Study):
     """Packing density and contact number over powders, particle numbers and seeds.
 
@@ -633,6 +658,7 @@ class PackingSweep(Study):
         relax = _model(scene, "relaxation")
         choices = scene.models["distribution"]
         sweep_dims = _union_sweeps(choices, reg)
+        places = _fixed_places(choices, sweep_dims, reg)
         n_values = list(scene.values("n_particles"))
         check_packing_size(n_values)
         n_seeds = scene.parameters["seeds"]
@@ -641,6 +667,7 @@ class PackingSweep(Study):
         for ci, choice in enumerate(choices):
             for point in choice.points():
                 index = tuple(sweep_dims[d][0].index(point[d]) if d in choice.sweeps
+                              else sweep_dims[d][0].index(places[ci][d]) if d in places[ci]
                               else slice(None) for d in sweep_dims)
                 for ni, n in enumerate(n_values):
                     for k in range(n_seeds):
