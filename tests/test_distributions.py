@@ -442,6 +442,165 @@ def test_engineering_units_are_converted_once():
     assert d.params == {"mean": pytest.approx(11.5e-6), "std": pytest.approx(1e-6)}
 
 
+# -- no default std of another scale; no overflowing parameters ---------------------------------
+
+@pytest.mark.parametrize("given", [{"mean": "15 um"}, {"mean": 2.0}, {"mean": 15e-6, "std": None}])
+def test_normal_given_a_mean_but_no_std_is_refused_naming_std(given):
+    # std's default 0.2 m silently made N(15 um, (0.2 m)^2), mean 0.16 m: metre-sized spheres
+    with pytest.raises(ParameterError, match=r"'std' is not given; its default 0\.2 m") as err:
+        solderpaste.load("distribution", "normal", **given)
+    assert "give std too, e.g. std = " in str(err.value)
+    # in a mixture, or a scene, the component says the same
+    with pytest.raises(ParameterError, match="'std' is not given"):
+        MixtureDistribution(components=[{"name": "normal", "weight": 1.0, **given}])
+
+
+def test_normal_error_suggests_a_std_of_the_means_scale():
+    with pytest.raises(ParameterError, match=r"mean = 1\.5e-05 m: give std too, e\.g\. "
+                                             r"std = '1\.5 um'"):
+        solderpaste.load("distribution", "normal", mean="15 um")
+
+
+def test_normal_without_std_is_the_thesis_dimensionless_figure_5_10_powder():
+    default = NormalDistribution()
+    assert default == NormalDistribution(mean=1.0, std=0.2) == NormalDistribution(mean=1.0)
+    assert default.params == {"mean": 1.0, "std": 0.2}  # what was used, in provenance too
+    assert pickle.loads(pickle.dumps(default)) == default
+    assert solderpaste.load("distribution", "normal").std == pytest.approx(0.1999993, abs=1e-7)
+    # a scene's component that names only the distribution keeps working
+    assert MixtureDistribution(components=[{"name": "normal", "weight": 1.0}]).mean == \
+        pytest.approx(default.mean, rel=1e-15)
+
+
+@pytest.mark.filterwarnings("error")
+@pytest.mark.parametrize("params, named", [
+    ({"mean": 1e300, "std": 1e300}, r"mean = 1e\+300 m and std = 1e\+300 m"),  # OverflowError
+    ({"mean": 1.0, "std": 2e154}, r"std = 2e\+154 m"),
+    ({"mean": 2e154, "std": 0.0}, r"mean = 2e\+154 m"),
+])
+def test_normal_whose_second_moment_overflows_is_refused_naming_its_parameters(params, named):
+    with pytest.raises(ParameterError, match=named) as err:
+        NormalDistribution(**params)
+    assert "E[R^2]" in str(err.value) and "1.3e154 m" in str(err.value)
+
+
+@pytest.mark.filterwarnings("error")
+def test_normal_just_inside_the_floats_has_finite_moments_and_radii():
+    d = NormalDistribution(mean=1e150, std=1e150)
+    assert math.isfinite(d.mean) and math.isfinite(d.std) and math.isfinite(d.moment(2))
+    assert np.all(np.isfinite(d.sample(1000, np.random.default_rng(SEED))))
+
+
+@pytest.mark.filterwarnings("error")  # exp overflowed with a RuntimeWarning, mean = std = inf
+@pytest.mark.parametrize("params, named", [
+    ({"log_mean": 800.0, "log_std": 1.0}, r"log_mean = 800\.0 and log_std = 1\.0"),
+    ({"log_mean": 0.0, "log_std": 19.0}, r"log_mean = 0\.0 and log_std = 19\.0"),
+    ({"log_mean": 0.0, "log_std": 1e200}, r"log_std = 1e\+200"),  # log_std ** 2: OverflowError
+    ({"mean": 1e300, "std": 1e300}, r"mean = 1e\+300 m and std = 1e\+300 m"),  # OverflowError
+])
+def test_lognormal_whose_second_moment_overflows_is_refused_naming_its_parameters(params,
+                                                                                   named):
+    with pytest.raises(ParameterError, match=named) as err:
+        LognormalDistribution(**params)
+    assert "E[R^2]" in str(err.value)
+    if "log_mean" in params:
+        assert "log_mean + log_std² must be at most 354.891" in str(err.value)
+
+
+@pytest.mark.filterwarnings("error")
+def test_lognormal_just_inside_the_floats_has_finite_moments_and_radii():
+    # log_mean + log_std^2 = 354.81 <= ln(1.8e308)/2 = 354.89
+    d = LognormalDistribution(log_mean=354.0, log_std=0.9)
+    assert math.isfinite(d.mean) and math.isfinite(d.std)
+    assert d.std == pytest.approx(math.exp(354.405) * math.sqrt(math.expm1(0.81)), rel=1e-12)
+    assert np.all(np.isfinite(d.sample(1000, np.random.default_rng(SEED))))
+    # the smallest radii stay allowed: E[R^2] underflowing is not an overflow
+    assert LognormalDistribution(mean=1e-200, std=1e-40).mean == pytest.approx(1e-200, rel=1e-9)
+
+
+@pytest.mark.filterwarnings("error")
+def test_volume_view_of_a_lognormal_whose_view_has_no_finite_variance_still_exists():
+    # E[R^3] = exp(450) is a float, the view's E[R^2] = E[R^5]/E[R^3] = exp(800) is not: the
+    # shifted log-normal (log_mean 300) is refused by its constructor, so the view is generic
+    d = LognormalDistribution(log_mean=0.0, log_std=10.0)
+    view = d.volume_weighted()
+    assert view.median == pytest.approx(math.exp(300.0), rel=1e-12)  # exp(t̄ + 3 σ_t²)
+    assert view.std == math.inf
+
+
+@pytest.mark.filterwarnings("error")
+def test_variance_of_a_view_whose_second_moment_overflows_is_inf_not_nan():
+    # E[R^3] = 1e300 is a float, E[R^4] and E[R^5] are not: inf - inf was nan
+    view = NormalDistribution(mean=1e100, std=1.0).volume_weighted()
+    assert view.mean == math.inf and view.variance == math.inf and view.std == math.inf
+
+
+# -- non-integer moments of a narrow normal (std down to 1e-12 mean) ----------------------------
+
+def _truncated_normal_moment(c, p):
+    """mpmath: E[R^p] of N(1, c²) truncated to r > 0, by the parabolic cylinder function:
+    int_0^inf r^p exp(-(r-1)²/(2c²)) dr = c^(p+1) Gamma(p+1) exp(-1/(4c²)) D_{-p-1}(-1/c)."""
+    with mpmath.workdps(60):  # 40 digits lose the -1.25e-25 of c = 1e-12 in D's cancellation
+        c, p = mpmath.mpf(c), mpmath.mpf(p)
+        top = c ** (p + 1) * mpmath.gamma(p + 1) * mpmath.exp(-1 / (4 * c * c)) \
+            * mpmath.pcfd(-p - 1, -1 / c)
+        return top / (c * mpmath.sqrt(2 * mpmath.pi) * mpmath.ncdf(1 / c))
+
+
+@pytest.mark.filterwarnings("error")  # an IntegrationWarning leaked at std = 1e-9, 1e-12
+@pytest.mark.parametrize("relative_std", [1e-12, 1e-9, 1e-6, 1e-3, 0.01, 0.025, 0.03, 0.1, 0.3,
+                                          1.0])
+def test_normal_fractional_moments_match_mpmath_from_std_1e_12_mean(relative_std):
+    for mean in (1.0, 15e-6):
+        d = NormalDistribution(mean=mean, std=relative_std * mean)
+        for p in (0.5, 1.5, 2.5):
+            exact = _truncated_normal_moment(relative_std, p) * mpmath.mpf(mean) ** p
+            # narrow (std <= mean/40): integrated in (r - mean)/std; wider: the generic
+            # quadrature in r, to its tolerance
+            rel = 4e-15 if relative_std <= 1 / 40 else 2e-12
+            assert d.moment(p) == pytest.approx(float(exact), rel=rel, abs=0.0)
+        # diverges (the density at r = 0 is positive, if below the floats)
+        assert d.moment(-1.0) == math.inf
+
+
+@pytest.mark.filterwarnings("error")
+def test_narrow_normal_fractional_moments_keep_jensens_sign():
+    # E[R^p] <= E[R]^p for p < 1 (was 1 + 1.5e-9 for p = 0.5 at std = 1e-9); the departure
+    # from mean^p is p (p - 1)/2 (std/mean)^2, resolved where it is above an ulp
+    d = NormalDistribution(mean=1.0, std=1e-9)
+    assert d.moment(0.5) <= 1.0 <= d.moment(1.5)
+    assert d.moment(-0.5) >= 1.0
+    for p in (0.5, 1.5, 2.5, -0.5):
+        d = NormalDistribution(mean=1.0, std=1e-4)
+        assert d.moment(p) - 1.0 == pytest.approx(p * (p - 1) / 2 * 1e-8, rel=1e-6)
+
+
+def _truncated_normal_partial_moment(c, p, z):
+    """mpmath: int_{-1/c}^{z} (1 + c t)^p phi(t) dt / Phi(1/c), as t = z - u (the weight
+    exp(z u - u²/2) falls from u = 0, where a lower tail's mass lies)."""
+    with mpmath.workdps(30):
+        c, p, z = mpmath.mpf(c), mpmath.mpf(p), mpmath.mpf(z)
+        top = z + min(1 / c, mpmath.mpf(60))
+        pts = sorted({mpmath.mpf(0), *(x for x in (1 / (1 + abs(z)), 10 / (1 + abs(z)), 1, 10,
+                                                   30) if x < top), top})
+        integral = mpmath.quad(lambda u: mpmath.re(max(1 + c * (z - u), 0) ** p)
+                               * mpmath.exp(z * u - u * u / 2), pts)
+        return mpmath.npdf(z) * integral / mpmath.ncdf(1 / c)
+
+
+@pytest.mark.filterwarnings("error")
+@pytest.mark.parametrize("relative_std", [1e-12, 1e-9, 1e-3, 0.02])
+def test_narrow_normal_fractional_partial_moments_match_mpmath(relative_std):
+    d = NormalDistribution(mean=1.0, std=relative_std)
+    radii = np.array([1.0 + relative_std * z for z in (-20.0, -5.0, 0.0, 2.0)])
+    for p in (0.5, -0.5):
+        got = d.partial_moment(p, radii)
+        for r, value in zip(radii, got):
+            z = (r - 1.0) / relative_std  # the float radius' own z
+            exact = float(_truncated_normal_partial_moment(relative_std, p, min(z, 60.0)))
+            assert value == pytest.approx(exact, rel=3e-13 if z < -6 else 5e-15, abs=0.0)
+
+
 # -- the volume-weighted view --------------------------------------------------------------------
 
 @pytest.mark.parametrize("name", sorted(ALL))

@@ -185,9 +185,16 @@ class SizeDistribution(Model):
                     if a == 0.0 and k < 0.0:
                         # s^k is singular at 0 (and overflows for subnormal s): integrate
                         # f over u = s^(k+1)/(k+1) instead (du = s^k ds), a bounded integrand.
-                        total += integrate.quad(self._singular_integrand(k), 0.0,
-                                                b ** (k + 1.0) / (k + 1.0), limit=200,
-                                                epsabs=0.0, epsrel=1e-12)[0]
+                        # For k near -1, u crowds s's decades into the top of its range
+                        # (k = -0.999: s = 0.5 b at 0.9993 of it): split at s = b 10^-j. Where
+                        # f itself is subnormal (a narrow normal's f(0)), 1e-300 is enough.
+                        p = k + 1.0
+                        ups = sorted({0.0, *(u for u in ((b * 10.0 ** -j) ** p / p
+                                                         for j in (0, 1, 2, 4, 8)) if u > 0.0)})
+                        singular = self._singular_integrand(k)
+                        total += math.fsum(integrate.quad(singular, u0, u1, limit=200,
+                                                          epsabs=1e-300, epsrel=1e-12)[0]
+                                           for u0, u1 in zip(ups[:-1], ups[1:]))
                         continue
                     total += integrate.quad(integrand, a, b, limit=200, epsabs=0.0,
                                             epsrel=1e-12)[0]
@@ -348,9 +355,11 @@ class SizeDistribution(Model):
     @property
     def variance(self) -> float:
         """Variance of the radius [m2], ``E[R^2] - E[R]^2`` (overridden where cancellation
-        would lose it)."""
-        m1 = self.mean
-        return max(self.moment(2) - m1 * m1, 0.0)
+        would lose it); ``inf`` where ``E[R^2]`` overflows (not ``inf - inf = nan``)."""
+        m1, m2 = self.mean, self.moment(2)
+        if m2 == math.inf:
+            return math.inf
+        return max(m2 - m1 * m1, 0.0)
 
     @property
     def std(self) -> float:
@@ -799,7 +808,9 @@ class WeightedView(SizeDistribution):
         return self.base._partial_moment(k + self.power, r) / self._norm
 
     def _central_radius(self) -> float:
-        return self.base.moment(self.power + 1.0) / self._norm
+        central = self.base.moment(self.power + 1.0) / self._norm
+        # where E[R^(p+1)] overflows, the base's own typical radius starts the bracket
+        return central if math.isfinite(central) else self.base._central_radius()
 
 
 def _rebuild_view(base: SizeDistribution, power: float,

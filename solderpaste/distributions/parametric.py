@@ -16,6 +16,7 @@ References
 from __future__ import annotations
 
 import math
+import sys
 from typing import ClassVar
 
 from solderpaste.core.distribution import SizeDistribution, WeightedView, radius_power
@@ -25,10 +26,28 @@ from solderpaste.core.parameters import Parameter
 __all__ = ["EqualDistribution", "NormalDistribution", "LognormalDistribution"]
 
 _SQRT_2PI = math.sqrt(2.0 * math.pi)
+#: ``ln`` of the largest float: ``exp(x)`` overflows for ``x`` above it.
+_LOG_FLOAT_MAX = math.log(sys.float_info.max)
+#: The normal's ``std`` where none is given, with the ``mean`` of 1 only (Figure 5.10).
+_FIGURE_5_10_STD = 0.2
+#: Below this ``std / mean`` the normal's non-integer moments are integrated in the
+#: standardised variable (in ``r`` a narrow density is resolved to only ``ulp(mean) / std``).
+_NARROW = 1.0 / 40.0
+#: Half-width [1] of the window, in standard deviations, that the narrow normal's moments
+#: are integrated over: the integrand outside is below ``exp(-38²/2) = 1e-314`` of its peak.
+_WINDOW = 38.0
 
 
 def _is_integer_order(k: float) -> bool:
     return float(k).is_integer() and 0 <= k <= 64
+
+
+def _length_text(length: float) -> str:
+    """A length [m] as a short string with a unit, e.g. ``'1.5 um'`` (for error messages)."""
+    for unit, scale in (("m", 1.0), ("mm", 1e-3), ("um", 1e-6), ("nm", 1e-9)):
+        if length >= scale:
+            return f"{length / scale:.3g} {unit}"
+    return f"{length:.3g} m"
 
 
 class EqualDistribution(SizeDistribution):
@@ -135,9 +154,17 @@ class NormalDistribution(SizeDistribution):
     mean : float [m]
         Mean radius of the untruncated parent, ``mu`` (default 1, Figure 5.10).
     std : float [m]
-        Standard deviation of the untruncated parent, ``sigma >= 0`` (default 0.2,
-        Figure 5.10). The truncated distribution's own :attr:`mean` and :attr:`std` differ
-        from these by the truncation (negligibly for ``std < mean / 4``).
+        Standard deviation of the untruncated parent, ``sigma >= 0``. Required with any
+        ``mean`` but 1: only the thesis' dimensionless N(1, 0.2²) of Figure 5.10 has a
+        default (0.2), so that ``mean = "15 um"`` alone is refused rather than given a 0.2 m
+        spread. The truncated distribution's own :attr:`mean` and :attr:`std` differ from
+        these by the truncation (negligibly for ``std < mean / 4``).
+
+    Raises
+    ------
+    ParameterError
+        If ``std`` is left out with a ``mean`` other than 1, or if ``E[R^2]`` (about
+        ``mean² + std²``) overflows the floats (``mean`` or ``std`` above about 1.3e154 m).
 
     Examples
     --------
@@ -154,15 +181,32 @@ class NormalDistribution(SizeDistribution):
     parameters: ClassVar[tuple[Parameter, ...]] = (
         Parameter("mean", 1.0, "m", "mean radius of the untruncated normal parent", low=0.0,
                   low_inclusive=False),
-        Parameter("std", 0.2, "m", "standard deviation of the untruncated normal parent",
-                  low=0.0),
+        Parameter("std", None, "m", "standard deviation of the untruncated normal parent; "
+                  "required unless mean = 1 (then 0.2, Figure 5.10)", low=0.0, optional=True),
     )
 
     def _check_parameters(self) -> None:
         # The parameters are read through _mu and _sigma: ``mean`` and ``std`` are the
         # interface's properties (the truncated distribution's own mean and std).
-        object.__setattr__(self, "_mu", self._params["mean"])
-        object.__setattr__(self, "_sigma", self._params["std"])
+        mean, std = self._params["mean"], self._params["std"]
+        if std is None:
+            if mean != 1.0:
+                raise ParameterError(
+                    f"{self._owner()}: parameter 'std' is not given; its default 0.2 m "
+                    "belongs only with mean = 1 m (the thesis' dimensionless N(1, 0.2²), "
+                    f"Figure 5.10), not with mean = {mean:.6g} m: give std too, e.g. std = "
+                    f"{_length_text(0.1 * mean)!r} (a tenth of the mean).")
+            std = _FIGURE_5_10_STD
+            self._params["std"] = std  # what was used, for provenance and equality
+        object.__setattr__(self, "_mu", mean)
+        object.__setattr__(self, "_sigma", std)
+        second = self._moment(2.0)
+        if not math.isfinite(second):
+            raise ParameterError(
+                f"{self._owner()}: parameters mean = {mean!r} m and std = {std!r} m are not "
+                f"allowed: they give E[R^2] = {second!r} m², beyond the floats; mean² + std² "
+                f"must stay below {sys.float_info.max:.4g} m² (mean and std below about "
+                "1.3e154 m). Give the radii in metres, e.g. mean = '15 um', std = '2 um'.")
 
     # -- helpers -----------------------------------------------------------------------------
     @property
@@ -272,11 +316,20 @@ class NormalDistribution(SizeDistribution):
         if self._degenerate:
             return np.where(r >= self._mu, radius_power(self._mu, k), 0.0)
         if not _is_integer_order(k):
-            return super()._partial_moment(k, r)
+            if not self._is_narrow_order(k):
+                return super()._partial_moment(k, r)
+            r = np.asarray(r, dtype=float)
+            out = np.empty(r.shape)
+            # below the window (z < z* - 38) lies under 1e-314 of the moment: quadrature in r
+            below = self._z(r) <= self._narrow_peak(k) - _WINDOW
+            if below.any():
+                out[below] = super()._partial_moment(k, r[below])
+            out[~below] = [self._narrow_moment(k, float(x)) for x in r[~below]]
+            return out
         r = np.asarray(r, dtype=float)
         f_r = self._pdf(r)
         f_0 = float(self._pdf(np.asarray(0.0)))
-        mu, var = self._mu, self._sigma ** 2
+        mu, var = self._mu, self._sigma * self._sigma
         prev = np.zeros(r.shape)
         cur = self._cdf(r)
         with np.errstate(over="ignore", invalid="ignore"):
@@ -298,16 +351,86 @@ class NormalDistribution(SizeDistribution):
         if self._degenerate:
             return radius_power(self._mu, k)
         if not _is_integer_order(k):
+            if self._is_narrow_order(k):
+                return self._narrow_moment(k, math.inf)
             return super()._moment(k)
         import numpy as np
 
         f_0 = float(self._pdf(np.asarray(0.0)))
-        mu, var = self._mu, self._sigma ** 2
+        mu, var = self._mu, self._sigma * self._sigma
         prev, cur = 0.0, 1.0
         for j in range(int(k)):
             nxt = mu * cur + var * (j * prev + (f_0 if j == 0 else 0.0))
             prev, cur = cur, nxt
         return cur
+
+    def _is_narrow_order(self, k: float) -> bool:
+        """Whether ``E[R^k]`` is integrated in the standard variable: a narrow normal
+        (``std <= mean / 40``) and a convergent order ``-1 < k <= 64`` (a larger order's
+        integrand peaks far out, where the recurrence or quadrature in ``r`` take over)."""
+        return -1.0 < k <= 64.0 and self._sigma <= _NARROW * self._mu
+
+    def _narrow_peak(self, k: float) -> float:
+        """``z*``: where ``(1 + c z)^k phi(z)`` peaks, ``c = std/mean``, the root near 0 of
+        ``c z² + z - k c = 0`` (written without cancellation)."""
+        c = self._sigma / self._mu
+        return 2.0 * k * c / (1.0 + math.sqrt(1.0 + 4.0 * k * c * c))
+
+    def _narrow_moment(self, k: float, r: float) -> float:
+        """``∫_0^r s^k f(s) ds`` [m^k] of a narrow normal, integrated in ``z = (s - mu)/sigma``:
+
+        .. math::
+
+            \\mu^k \\int_L^U (1 + c z)^k \\varphi(z)\\,dz \\,/\\, \\Phi(\\mu/\\sigma),
+            \\qquad c = \\sigma/\\mu,
+
+        over ``z* ± 38`` around the integrand's peak ``z*`` (``L > -1/c``: the rest lies
+        below 1e-314 of it), ``U`` the window's end or ``(r - mu)/sigma``. In ``r`` the
+        density of ``std = 1e-9 mean`` is resolved only to ``ulp(mean)/std`` (2e-7), which
+        gave ``E[R^0.5] = 1 + 1.5e-9`` for N(1, 1e-18). Where ``|k| c <= 0.1`` and ``U >= 0``
+        the integrand is split as ``(1 + k c z + h(z)) phi(z)``, the first two integrated
+        exactly, so that the departure from ``mu^k`` (``k (k - 1) c²/2``: ``-1.25e-19`` for
+        ``k = 0.5``, ``c = 1e-9``) keeps its sign; elsewhere it is integrated scaled by its
+        peak.
+        """
+        import numpy as np
+        from scipy import integrate, special
+
+        mu, sigma = self._mu, self._sigma
+        c = sigma / mu
+        peak = self._narrow_peak(k)
+        z_lo = peak - _WINDOW
+        z_hi = peak + _WINDOW if r == math.inf else min(peak + _WINDOW, (r - mu) / sigma)
+        cuts = sorted({z_lo, z_hi, *(peak + d for d in (-8.0, -3.0, 0.0, 3.0, 8.0)
+                                     if z_lo < peak + d < z_hi)})
+        pieces = list(zip(cuts[:-1], cuts[1:]))
+        mass = math.exp(self._log_mass)
+        if abs(k) * c <= 0.1 and z_hi >= 0.0:
+            def h(z: float) -> float:  # (1 + c z)^k - 1 - k c z, times exp(-z²/2)
+                return (math.expm1(k * math.log1p(c * z)) - k * c * z) * math.exp(-0.5 * z * z)
+
+            # |J| below 1e-17 is below an ulp of the rest (>= 0.46): no further refining
+            rest = math.fsum(integrate.quad(h, a, b, limit=200, epsabs=1e-17, epsrel=1e-13)[0]
+                             for a, b in pieces) / _SQRT_2PI
+            ends = float(special.ndtr(z_hi) - special.ndtr(z_lo))
+            linear = k * c * (math.exp(-0.5 * z_lo * z_lo)
+                              - math.exp(-0.5 * z_hi * z_hi)) / _SQRT_2PI
+            return radius_power(mu, k) * ((ends + linear + rest) / mass)
+        top = min(peak, z_hi)  # the integrand's largest value on [z_lo, z_hi]
+        g_top = k * math.log1p(c * top) - 0.5 * top * top
+
+        def scaled(z: float) -> float:
+            return math.exp(k * math.log1p(c * z) - 0.5 * z * z - g_top)
+
+        total = math.fsum(integrate.quad(scaled, a, b, limit=200, epsabs=0.0, epsrel=1e-13)[0]
+                          for a, b in pieces)
+        if total <= 0.0:
+            return 0.0
+        # mu^k apart (k ln mu would carry its rounding, 1e-13 for 15 um and k = 63.5, into
+        # the result); the rest is moderate for k <= 64 and c <= 1/40
+        with np.errstate(over="ignore", under="ignore"):
+            return radius_power(mu, k) * float(
+                np.exp(g_top + math.log(total / _SQRT_2PI) - self._log_mass))
 
     @property
     def variance(self) -> float:
@@ -362,6 +485,13 @@ class LognormalDistribution(SizeDistribution):
         Standard deviation of ``ln r``, ``>= 0`` (1 gives a size ratio above 100 between the
         0.1 % and 99.9 % quantiles).
 
+    Raises
+    ------
+    ParameterError
+        If not exactly one pair is given, or if ``E[R^2] = exp(2 (t̄ + σ_t²))`` overflows
+        the floats (``log_mean + log_std² > 354.89``, or ``mean² + std² > 1.8e308 m²``):
+        the mean, standard deviation and sampled radii are then finite.
+
     Examples
     --------
     >>> from solderpaste.distributions.parametric import LognormalDistribution
@@ -396,7 +526,7 @@ class LognormalDistribution(SizeDistribution):
                 sigma2 = 2.0 * log_ratio + math.log1p(math.exp(-2.0 * log_ratio))
             mu = math.log(mean) - 0.5 * sigma2
         elif all(log) and not any(linear):
-            sigma2 = self._params["log_std"] ** 2
+            sigma2 = self._params["log_std"] * self._params["log_std"]  # inf, not an error
             mu = self._params["log_mean"]
         else:
             given = [n for n in ("mean", "std", "log_mean", "log_std")
@@ -405,6 +535,21 @@ class LognormalDistribution(SizeDistribution):
                 f"{self._owner()}: give exactly one pair of parameters: mean and std (of the "
                 "radius r, in m) or log_mean and log_std (of ln r); given: "
                 + (", ".join(given) if given else "none") + ".")
+        # E[R^2] = exp(2 (t̄ + σ_t²)) must be a float: the mean, std and sampled radii then are.
+        if not 2.0 * (mu + sigma2) <= _LOG_FLOAT_MAX:
+            if all(linear):
+                raise ParameterError(
+                    f"{self._owner()}: parameters mean = {self._params['mean']!r} m and std = "
+                    f"{self._params['std']!r} m are not allowed: E[R^2] = mean² + std² "
+                    f"overflows the floats; it must stay below {sys.float_info.max:.4g} m² "
+                    "(mean and std below about 1.3e154 m). Give the radii in metres, e.g. "
+                    "mean = '15 um', std = '2 um'.")
+            raise ParameterError(
+                f"{self._owner()}: parameters log_mean = {self._params['log_mean']!r} and "
+                f"log_std = {self._params['log_std']!r} are not allowed: E[R^2] = exp(2 "
+                f"(log_mean + log_std²)) = exp({2.0 * (mu + sigma2):.6g}) overflows the floats; "
+                f"log_mean + log_std² must be at most {0.5 * _LOG_FLOAT_MAX:.6g} (log_mean is "
+                "the mean of ln(r / 1 m): ln(15e-6) = -11.1 for a 15 µm radius).")
         object.__setattr__(self, "_mu", mu)
         object.__setattr__(self, "_sigma", math.sqrt(sigma2))
 
@@ -523,6 +668,10 @@ class LognormalDistribution(SizeDistribution):
 
     def _volume_weighted(self):
         # r^3 f(r) is again log-normal, with t̄ shifted by 3 σ_t² (the Hatch–Choate relation).
-        equivalent = LognormalDistribution(log_mean=self._mu + 3.0 * self._sigma ** 2,
-                                           log_std=self._sigma)
+        log_mean = self._mu + 3.0 * self._sigma ** 2
+        if 2.0 * (log_mean + self._sigma ** 2) > _LOG_FLOAT_MAX:
+            # that log-normal's E[R^2] = E[R^5]/E[R^3] overflows, which its constructor
+            # refuses: the generic view (with E[R^3] checked, and an infinite variance)
+            return WeightedView(self, 3.0)
+        equivalent = LognormalDistribution(log_mean=log_mean, log_std=self._sigma)
         return WeightedView(self, 3.0, equivalent=equivalent)
