@@ -254,36 +254,31 @@ def test_each_process_loads_an_algorithms_kernels_before_it_times_a_packing(monk
     assert sizes == [(30, "walls"), (30, "walls")]
 
 
-def test_the_sweep_figure_is_drawn_against_the_swept_parameter_without_the_spread():
-    # Without radius_relative_std among the outputs the density figure put "grid point"
-    # 0, 1, ... on its x axis under a title about the size dispersion.
+def std_sweep_figure(variable, plot):
+    """``plot`` (a name in solderpaste.plot.packing) of a normal powder's packing-sweep over
+    std = [0.05, 0.1] that gives ``variable`` only."""
     import matplotlib
 
     matplotlib.use("Agg")
-    from solderpaste.plot.packing import plot_sweep_density
+    from solderpaste.plot import packing as plots
 
     scene = sweep_scene()
     scene["models"]["distribution"] = [{"name": "normal", "mean": 1.0, "std": [0.05, 0.1]}]
-    scene["outputs"] = {"variables": ["packing_density"]}
-    ds = solderpaste.run(scene)
-    fig = plot_sweep_density(ds)
-    ax = fig.axes[0]
+    scene["outputs"] = {"variables": [variable]}
+    return getattr(plots, plot)(solderpaste.run(scene))
+
+
+def test_the_sweep_figure_is_drawn_against_the_swept_parameter_without_the_spread():
+    # Without radius_relative_std among the outputs the density figure put "grid point"
+    # 0, 1, ... on its x axis under a title about the size dispersion.
+    ax = std_sweep_figure("packing_density", "plot_sweep_density").axes[0]
     assert "grid point" not in ax.get_xlabel() and "[m]" in ax.get_xlabel()
     np.testing.assert_allclose(ax.lines[0].get_xdata(), [0.05, 0.1])
 
 
 def test_the_contact_histogram_keeps_each_swept_powder_apart():
     # It pooled every std and particle number of a powder into one bar series.
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from solderpaste.plot.packing import plot_sweep_contact_histogram
-
-    scene = sweep_scene()
-    scene["models"]["distribution"] = [{"name": "normal", "mean": 1.0, "std": [0.05, 0.1]}]
-    scene["outputs"] = {"variables": ["contact_frequency"]}
-    ds = solderpaste.run(scene)
-    fig = plot_sweep_contact_histogram(ds)
+    fig = std_sweep_figure("contact_frequency", "plot_sweep_contact_histogram")
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert len(labels) == 2 and labels[0].endswith("std=0.05") and labels[1].endswith("std=0.1")
 
