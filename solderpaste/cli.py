@@ -7,6 +7,7 @@ fix are printed as one line naming what is wrong and what to do, with exit statu
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import warnings
 from importlib import resources
@@ -51,6 +52,10 @@ def _parser() -> argparse.ArgumentParser:
                        help="also add the new result to this archive")
     rerun.add_argument("--workers", type=int, metavar="N", help="run sweep points on N processes")
     rerun.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    rerun.add_argument("--rtol", type=float, default=0.0, metavar="R",
+                       help="accept numbers within this relative difference of the stored ones "
+                       "(default 0: bit-identical; an archive of an earlier version may differ "
+                       "by the rounding of a model made more accurate since)")
 
     report = sub.add_parser("report", help="run the numerical-quality report: error against "
                             "run time and the extreme-case suite of every family")
@@ -246,6 +251,28 @@ def _check_plot_folder(plot_dir: str | None) -> None:
         return
 
 
+def _relative_difference(old, new) -> float:
+    """The largest ``|new - old| / |old|`` of two variables' values (0 where both are equal,
+    NaN in the same places included); ``inf`` where they cannot be compared so (attributes,
+    dimensions, NaN placement or types differ)."""
+    import numpy as np
+
+    if old.dims != new.dims or old.shape != new.shape or old.attrs != new.attrs:
+        return math.inf
+    x, y = np.asarray(old.values), np.asarray(new.values)
+    if not (np.issubdtype(x.dtype, np.number) and np.issubdtype(y.dtype, np.number)):
+        return 0.0 if np.array_equal(x, y) else math.inf
+    x, y = x.astype(float), y.astype(float)
+    if not np.array_equal(np.isnan(x), np.isnan(y)):
+        return math.inf
+    keep = ~np.isnan(x) & (x != y)
+    if not keep.any():
+        return 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        diff = np.abs(y[keep] - x[keep]) / np.abs(x[keep])
+    return float(np.max(np.where(np.isnan(diff), np.inf, diff)))
+
+
 #: Exit status of a run in which some sweep points failed (the rest were computed and kept).
 EXIT_POINTS_FAILED = 3
 #: Exit status of a rerun whose result differs from the stored one.
@@ -293,14 +320,31 @@ def _rerun(args) -> int:
         print(f"re-ran {args.group!r} ({info.study}, seed {info.seed}): identical to the stored "
               "result (timings and history aside)")
         return 0
+    if args.rtol < 0 or not math.isfinite(args.rtol):
+        from solderpaste.core.errors import ParameterError
+
+        raise ParameterError(f"--rtol {args.rtol!r} is not allowed; give a relative "
+                             "difference >= 0 (0: bit-identical).")
+    apart = {name: _relative_difference(a[name], b[name])
+             for name in set(a.variables) & set(b.variables) if not a[name].identical(b[name])}
+    same_attrs = a.attrs == b.attrs and set(a.variables) == set(b.variables)
+    if same_attrs and apart and all(d <= args.rtol for d in apart.values()):
+        worst = max(apart, key=apart.get)
+        print(f"re-ran {args.group!r} ({info.study}, seed {info.seed}): agrees with the stored "
+              f"result to --rtol {args.rtol:g} (largest relative difference "
+              f"{apart[worst]:.3g}, in {worst}; timings and history aside)")
+        return 0
     print(f"re-ran {args.group!r}: the result DIFFERS from the stored one "
           f"(stored by {stored.attrs.get('source', '?')}).", file=sys.stderr)
     for name in sorted(set(a.variables) | set(b.variables)):
         if name not in a.variables or name not in b.variables:
             print(f"  {name}: only in the {'new' if name in b.variables else 'stored'} result",
                   file=sys.stderr)
-        elif not a[name].identical(b[name]):
-            print(f"  {name}: values or attributes differ", file=sys.stderr)
+        elif name in apart:
+            by = apart[name]
+            print(f"  {name}: " + (f"values differ by up to {by:.3g} relative (--rtol "
+                                   "accepts such a difference)" if math.isfinite(by) else
+                                   "values or attributes differ"), file=sys.stderr)
     for key in sorted(set(a.attrs) | set(b.attrs)):
         if a.attrs.get(key) != b.attrs.get(key):
             print(f"  attribute {key}: {a.attrs.get(key)!r} -> {b.attrs.get(key)!r}",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import shutil
 from pathlib import Path
 
@@ -35,9 +36,21 @@ def test_a_version_1_archive_opens_with_its_labels_and_values():
     assert float(ratio) == np.float64(1.757803526652431)  # (6.17), phi_m 0.60 / 0.63
 
 
-def test_a_version_1_archive_reruns_identically(capsys):
+def test_a_version_1_archive_reruns_identically_or_to_rounding(capsys):
     assert main(["rerun", str(V1), "table-6-1", "-q"]) == 0
-    assert main(["rerun", str(V1), "curves", "-q"]) == 0
+    assert "identical" in capsys.readouterr().out
+    # Sengun-Probstein's ln(eta_r) is now within 2.8 ulps everywhere (it lost up to 193 ulps
+    # near its series' switch): 8 of its values moved by 1-2 ulps, so the rerun is no longer
+    # bit-identical, says by how much, and agrees within a stated tolerance.
+    assert main(["rerun", str(V1), "curves", "-q"]) == 4
+    err = capsys.readouterr().err
+    (by,) = re.findall(r"relative_viscosity: values differ by up to (\S+) relative", err)
+    assert 0 < float(by) < 1e-15  # 2.84e-16 here
+    assert main(["rerun", str(V1), "curves", "-q", "--rtol", "1e-15"]) == 0
+    assert f"largest relative difference {by}, in relative_viscosity" in \
+        capsys.readouterr().out
+    assert main(["rerun", str(V1), "curves", "-q", "--rtol", "1e-16"]) == 4
+    assert main(["rerun", str(V1), "curves", "-q", "--rtol", "-1"]) == 2
 
 
 def test_a_version_1_archive_takes_new_studies(tmp_path):
