@@ -34,6 +34,9 @@ def test_available_memory_is_positive_here():
                                    "relaxation-comparison", "microstructure",
                                    "powder-viscosity"])
 def test_an_oversized_packing_is_refused_before_any_work(study, monkeypatch):
+    # The study's module is imported first: one imported under the patch below would keep
+    # the patched map_points for the rest of the session (relaxation-comparison's did).
+    solderpaste.core.registry.get_registry().load_class("study", study)
     monkeypatch.setattr(budget, "available_memory", lambda: 2**30)  # a 1 GiB machine
 
     def no_work(*args, **kwargs):
