@@ -342,8 +342,8 @@ def _rerun(args) -> int:
                   file=sys.stderr)
         elif name in apart:
             by = apart[name]
-            print(f"  {name}: " + (f"values differ by up to {by:.3g} relative (--rtol "
-                                   "accepts such a difference)" if math.isfinite(by) else
+            print(f"  {name}: " + (f"values differ by up to {by:.3g} relative (an --rtol "
+                                   "that large would accept them)" if math.isfinite(by) else
                                    "values or attributes differ"), file=sys.stderr)
     for key in sorted(set(a.attrs) | set(b.attrs)):
         if a.attrs.get(key) != b.attrs.get(key):

@@ -118,7 +118,11 @@ def test_rerun_says_what_differs_when_the_result_changed(tmp_path, capsys):
         var = nc.groups["viscosity-curves"]["relative_viscosity"]
         var[0, 0, 5] = var[0, 0, 5] * 1.01
     assert main(["rerun", str(out), "viscosity-curves", "-q"]) == 4
-    assert "relative_viscosity: values or attributes differ" in capsys.readouterr().err
+    # the tampered value is 1 % off: 1/1.01 - 1 relative to it
+    assert "relative_viscosity: values differ by up to 0.0099 relative" in \
+        capsys.readouterr().err
+    assert main(["rerun", str(out), "viscosity-curves", "-q", "--rtol", "1e-3"]) == 4
+    assert main(["rerun", str(out), "viscosity-curves", "-q", "--rtol", "0.01"]) == 0
 
 
 def test_a_run_with_failed_points_keeps_the_rest_and_exits_3(tmp_path, capsys):
