@@ -26,7 +26,10 @@ def packing_scene(**parameters):
     return {"study": "packing", "seed": 5,
             "models": {"distribution": {"name": "normal", "mean": "15 um", "std": "2.25 um"},
                        "relaxation": QUICK},
-            "parameters": {"n_particles": 150, "tolerance": 1e-3, **parameters}}
+            # 150 particles fill a box 11 mean radii wide: a core 2 radii inside the walls is
+            # wide enough to measure (the default 5 leaves none)
+            "parameters": {"n_particles": 150, "tolerance": 1e-3, "core_margin": 2.0,
+                           **parameters}}
 
 
 def round_trip(ds, tmp_path):
