@@ -783,3 +783,14 @@ def test_study_computes_only_what_is_wanted():
     scene["outputs"] = {"variables": ["mean_radius"]}
     ds = solderpaste.run(scene)
     assert "mean_radius" in ds and "sample_density" not in ds and "band_fraction" not in ds
+
+
+def test_a_normal_far_from_its_truncation_has_no_density_there_and_no_warning():
+    # mean/std = 1e160: z^2 at r = 0 overflowed in the density, whose RuntimeWarning leaked
+    # from the constructor's moment check (a fuzz run in CI); exp(-inf) = 0 is the answer.
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        d = solderpaste.load("distribution", "normal", mean=1e100, std=1e-60)
+        assert d.pdf(0.0) == 0.0 and d.mean == 1e100

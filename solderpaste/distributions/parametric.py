@@ -245,7 +245,8 @@ class NormalDistribution(SizeDistribution):
         if self._degenerate:
             return np.where(r == self._mu, np.inf, 0.0)
         z = self._z(r)
-        return np.exp(-0.5 * z * z - self._log_mass) / (self._sigma * _SQRT_2PI)
+        with np.errstate(over="ignore"):  # z^2 beyond the floats: exp(-inf) = 0, exactly so
+            return np.exp(-0.5 * z * z - self._log_mass) / (self._sigma * _SQRT_2PI)
 
     def _cdf(self, r):
         import numpy as np

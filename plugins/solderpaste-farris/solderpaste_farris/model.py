@@ -195,6 +195,13 @@ class FarrisModel(ViscosityModel):
             return out
         pm = np.asarray(phi_m, dtype=float)
         limit = np.full(pm.shape, 1.0)
+        # Where phi_m / c overflows (phi_m = 1e308: a class limit beyond the floats, whose
+        # splits then give NaN) the limit is far above 1, and the cap at 1 decides: those
+        # overflows say nothing (they warned, and the NaN they left made the result NaN).
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            return self._limit(pm, limit)
+
+    def _limit(self, pm, limit):
         for xi, s_hi, s_lo in self._classes:
             # first guess, within two ulps of the exact phi_m / (xi + phi_m S)
             c_hi, _ = _coefficient(pm, xi, s_hi, s_lo)
@@ -211,7 +218,8 @@ class FarrisModel(ViscosityModel):
                 if not down.any():
                     break
                 x = np.where(down, below, x)
-            limit = np.minimum(limit, x)
+            limit = np.fmin(limit, x)  # a class limit beyond the floats (NaN) leaves the cap
+        limit = np.where(np.isnan(pm), np.nan, limit)
         return float(limit) if limit.ndim == 0 else limit
 
     # -- kernels -----------------------------------------------------------------------------

@@ -383,3 +383,16 @@ def test_docstring_examples_run():
 
     result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_a_limit_beyond_the_floats_leaves_the_cap_at_one_without_a_warning():
+    # At phi_m = 1e308 the first guess phi_m / c overflowed: RuntimeWarnings leaked and the
+    # NaN its splits left made the limit NaN, where the cap at 1 decides.
+    import warnings
+
+    model = solderpaste.load("viscosity", "farris", fractions=[0.5, 0.5])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert model.max_solid_fraction(1e308) == 1.0
+        out = model.max_solid_fraction(np.array([0.6, 1e308, np.nan]))
+    assert out[0] == model.max_solid_fraction(0.6) and out[1] == 1.0 and np.isnan(out[2])
