@@ -394,7 +394,8 @@ def test_the_thesis_schedule_expands_more_often_than_the_thesis_says(tolerance, 
     state = generate_collective(np.full(3000, 1e-5), rng)
     final, history = RelocationAlgorithm().relax(state, rng, tolerance=tolerance)
     assert history.converged
-    assert 12 < low <= history.counters["expansions"] <= high
+    assert history.counters["expansions"] > 12  # more than the thesis' "ten to twelve"
+    assert low <= history.counters["expansions"] <= high
     # Every round but the passing one expands, and so may each of the six settling rounds.
     assert history.counters["rounds"] - 1 <= history.counters["expansions"] \
         <= history.counters["rounds"] - 1 + 6

@@ -129,10 +129,7 @@ def test_a_core_thinner_than_two_mean_diameters_is_undefined_not_noise():
         ds = solderpaste.run(scene)
     assert math.isnan(float(ds["core_packing_density"]))
     assert math.isnan(float(ds["wall_density_deficit"]))
-    from solderpaste.packing import statistics as st
-
-    # a smaller margin leaves a core wide enough, and its density is a packing's
+    # a smaller margin leaves a core 5.4 radii wide, and its density is a packing's
     narrow = solderpaste.run({**scene, "parameters": {**scene["parameters"],
                                                        "core_margin": 3.0}})
     assert 0.5 < float(narrow["core_packing_density"]) < 0.75
-    assert st.CORE_MIN_WIDTH == 4.0

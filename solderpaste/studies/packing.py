@@ -215,7 +215,7 @@ def pack_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, Any
     undefined: list[tuple[str, str]] = []
     out["undefined"] = undefined
     if want & {"core_packing_density", "wall_density_deficit"}:
-        if _has_core(final, settings["core_margin"]):
+        if st.core_region(final, settings["core_margin"]) is not None:
             core = st.core_packing_density(final, margin=settings["core_margin"])
         else:
             core = math.nan
@@ -334,12 +334,6 @@ def convergence_verdict(res: dict[str, Any]) -> tuple[bool, float, float, str, s
     hist = res["history"]
     checked = hist.counters.get("last_check_overlap", hist.final_mean_overlap)
     return (bool(hist.converged), float(checked), hist.tolerance, res["advice"], res["start"])
-
-
-def _has_core(state, margin: float) -> bool:
-    from solderpaste.packing.statistics import core_region
-
-    return core_region(state, margin) is not None
 
 
 def _settings(scene: Scene) -> dict[str, Any]:
