@@ -794,3 +794,30 @@ def test_a_normal_far_from_its_truncation_has_no_density_there_and_no_warning():
         warnings.simplefilter("error")
         d = solderpaste.load("distribution", "normal", mean=1e100, std=1e-60)
         assert d.pdf(0.0) == 0.0 and d.mean == 1e100
+
+
+def test_study_keeps_the_whole_classification_not_only_the_type():
+    # A narrow powder of diameters 33 +- 3 um is type 4, qualifies for type 3 too, and has
+    # 7.9 % by mass above 38 um: the study kept only the type and the band fractions, so the
+    # oversize and the coarser type were in the classification's words but not in the Dataset.
+    scene = {"study": "size-distribution", "seed": 1,
+             "models": {"distribution": [{"name": "normal", "mean": "16.5 um",
+                                          "std": "1.5 um"},
+                                         {"name": "normal", "mean": 1.0, "std": 0.2}]},
+             "parameters": {"n_samples": 0, "num_radii": 20}}
+    ds = solderpaste.run(scene)
+    kind = NormalDistribution(mean=16.5e-6, std=1.5e-6).powder_type()
+    row = ds.isel(distribution=0)
+    assert int(row["powder_type"]) == kind.type == 4
+    assert float(row["fraction_above_type"]) == pytest.approx(kind.fraction_above, rel=1e-12)
+    assert float(row["fraction_above_type"]) == pytest.approx(0.079, abs=5e-4)
+    assert float(row["fraction_below_type"]) == pytest.approx(kind.fraction_below, rel=1e-12)
+    assert row["band_qualifies"].sel(powder_type_band=3) == 1
+    assert row["band_qualifies"].sel(powder_type_band=4) == 1
+    assert row["band_qualifies"].sel(powder_type_band=5) == 0
+    assert str(row["powder_classification"].values) == str(kind)
+    # the scale-free powder has no type: no fractions beside it, and a classification saying so
+    other = ds.isel(distribution=1)
+    assert int(other["powder_type"]) == 0 and np.isnan(float(other["fraction_above_type"]))
+    assert str(other["powder_classification"].values).startswith("no J-STD-005 type")
+    assert int(other["band_qualifies"].sum()) == 0

@@ -47,6 +47,15 @@ _OUTPUTS = (
            "volume (mass) fraction with diameter inside the type's nominal band"),
     Output("powder_type", "1", "J-STD-005 powder type",
            "the finest type whose band holds >= 80 % by volume; 0 where none does"),
+    Output("band_qualifies", "1", "the type's band holds enough",
+           "1 where the J-STD-005 band holds >= 80 % by volume, else 0: a narrow powder "
+           "qualifies for a coarser type too"),
+    Output("fraction_below_type", "1", "fraction finer than the powder type's band",
+           "volume (mass) fraction below the chosen type's smallest diameter; NaN where no "
+           "type applies"),
+    Output("fraction_above_type", "1", "fraction coarser than the powder type's band",
+           "volume (mass) fraction above the chosen type's largest diameter (J-STD-005's "
+           "oversize limits are not checked: this says how much); NaN where no type applies"),
     Output("largest_diameter", "m", "largest particle diameter",
            "twice the radius at the Morris quantile (number-weighted)"),
     Output("morris_rule_holds", "1", "Morris rule holds",
@@ -65,6 +74,10 @@ _OUTPUTS = (
            "probability of a worse fit if the sample came from the distribution"),
     Output("wall_time", "s", "wall-clock time of the evaluation and sampling"),
 )
+
+#: The outputs of the J-STD-005 classification (one call of ``powder_type`` gives them all).
+_TYPE_VARS = ("band_fraction", "band_qualifies", "powder_type", "fraction_below_type",
+              "fraction_above_type")
 
 _SAMPLE_VARS = ("sample_density", "expected_bin_density", "sample_mean", "sample_std",
                 "sample_min", "sample_max", "goodness_of_fit_statistic",
@@ -163,10 +176,14 @@ def _describe(name: str, params: dict[str, Any], radius, quantiles, n_samples: i
         out["fraction_in_window"] = np.array([
             dist.fraction_within(window[0], window[1], size="diameter", weighting=w)
             for w in _WEIGHTINGS])
-    if "band_fraction" in wanted or "powder_type" in wanted:
+    if any(v in wanted for v in _TYPE_VARS):
         kind = dist.powder_type()
         out["band_fraction"] = np.array([kind.fractions[t] for t in POWDER_TYPES])
+        out["band_qualifies"] = np.array([int(t in kind.qualifying) for t in POWDER_TYPES])
         out["powder_type"] = int(kind.type or 0)
+        out["fraction_below_type"] = kind.fraction_below
+        out["fraction_above_type"] = kind.fraction_above
+        out["powder_classification"] = str(kind)
     if stencil_thickness is not None and ("largest_diameter" in wanted
                                           or "morris_rule_holds" in wanted):
         rule = dist.morris_rule(stencil_thickness, quantile=morris_quantile)
@@ -225,7 +242,8 @@ class SizeDistributionStudy(Study):
     outputs = _OUTPUTS
     default_outputs = ("probability_density", "cumulative_probability", "quantile_radius",
                        "mean_radius", "std_radius", "third_moment", "component_density",
-                       "fraction_in_window", "band_fraction", "powder_type",
+                       "fraction_in_window", "band_fraction", "band_qualifies",
+                       "powder_type", "fraction_below_type", "fraction_above_type",
                        "largest_diameter", "morris_rule_holds", "sample_density",
                        "expected_bin_density", "sample_mean", "sample_std", "sample_min",
                        "sample_max", "goodness_of_fit_statistic", "goodness_of_fit_p_value")
@@ -289,7 +307,9 @@ class SizeDistributionStudy(Study):
                           ("second_moment", D + W), ("third_moment", D + W),
                           ("sauter_mean_radius", D), ("fraction_in_window", D + W),
                           ("band_fraction", D + ("powder_type_band",)),
-                          ("powder_type", D), ("largest_diameter", D),
+                          ("band_qualifies", D + ("powder_type_band",)),
+                          ("powder_type", D), ("fraction_below_type", D),
+                          ("fraction_above_type", D), ("largest_diameter", D),
                           ("morris_rule_holds", D)):
             if var in wanted and all(var in res for res in results):
                 put(var, dims, np.stack([np.asarray(res[var]) for res in results]))
@@ -320,7 +340,12 @@ class SizeDistributionStudy(Study):
             "probability": ("probability", quantiles,
                             {"units": "1", "long_name": "cumulative probability level"}),
         }
-        if "band_fraction" in data_vars:
+        if any("powder_classification" in res for res in results):
+            coords["powder_classification"] = (
+                "distribution", [res.get("powder_classification", "") for res in results],
+                {"long_name": "J-STD-005 classification, in words (type, band, fractions "
+                              "below and above, coarser types, notes)"})
+        if "band_fraction" in data_vars or "band_qualifies" in data_vars:
             types = list(POWDER_TYPES)
             coords["powder_type_band"] = ("powder_type_band", np.asarray(types),
                                           {"units": "1", "long_name": "J-STD-005 powder type"})
