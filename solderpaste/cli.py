@@ -90,6 +90,9 @@ def _run_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, metavar="N", help="run sweep points on N processes")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run sweep points on a dask.distributed scheduler at ADDRESS")
+    p.add_argument("--scheduler-timeout", type=float, metavar="SECONDS",
+                   help="with --scheduler: how long to wait to reach it (default: dask's "
+                   "distributed.comm.timeouts.connect, 30 s unless configured)")
     p.add_argument("--plot", metavar="DIR", help="write the study's figures into DIR")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
 
@@ -278,12 +281,14 @@ def _run(args) -> int:
 
         raise ParameterError("--stream writes into an archive: give one with -o ARCHIVE.")
     if not args.output:
-        with open_executor(workers=args.workers, scheduler=args.scheduler) as executor:
+        with open_executor(workers=args.workers, scheduler=args.scheduler,
+                           scheduler_timeout=args.scheduler_timeout) as executor:
             ds = run_scene(scene, executor=executor, progress=not args.quiet)
         _deliver(ds, scene, args.output, args.group, args.plot, args.quiet)
         return _failed_points_status(ds)
     # Into an archive: the runner saves it, or streams it there as the points come.
-    with open_executor(workers=args.workers, scheduler=args.scheduler) as executor:
+    with open_executor(workers=args.workers, scheduler=args.scheduler,
+                       scheduler_timeout=args.scheduler_timeout) as executor:
         ds = run_scene(scene, executor=executor, progress=not args.quiet, archive=args.output,
                        group=args.group, stream=args.stream)
     with ds:

@@ -245,6 +245,37 @@ def test_an_unreachable_scheduler_is_a_parameter_error():
                 pass
 
 
+def test_the_scheduler_timeout_bounds_the_wait_for_an_unreachable_scheduler():
+    # Without --scheduler-timeout a mistyped address waited dask's 30 s before its error.
+    pytest.importorskip("distributed")
+    import time
+
+    from solderpaste.studies.sweep import open_executor
+
+    start = time.perf_counter()
+    with pytest.raises(ParameterError, match=r"--scheduler 'tcp://127.0.0.1:1'.*"
+                                             r"--scheduler-timeout SECONDS"):
+        with open_executor(scheduler="tcp://127.0.0.1:1", scheduler_timeout=0.5):
+            pass
+    assert time.perf_counter() - start < 15.0
+
+
+@pytest.mark.parametrize("timeout", [0, -1.0, float("nan"), float("inf"), True, "5"])
+def test_a_scheduler_timeout_that_is_not_a_positive_number_is_refused(timeout):
+    from solderpaste.studies.sweep import open_executor
+
+    with pytest.raises(ParameterError, match=r"--scheduler-timeout = .* must be a number of "
+                                             r"seconds"):
+        with open_executor(scheduler="tcp://127.0.0.1:1", scheduler_timeout=timeout):
+            pass
+
+
+def test_a_scheduler_timeout_without_a_scheduler_is_refused(capsys):
+    assert main(["run", str(EXAMPLES / "table_6_1.toml"), "-q",
+                 "--scheduler-timeout", "5"]) == 2
+    assert "--scheduler-timeout is how long to wait for a scheduler" in capsys.readouterr().err
+
+
 def test_a_scheduler_runs_the_work_and_leaves_dasks_configuration_as_it_was():
     distributed = pytest.importorskip("distributed")
     import dask

@@ -274,13 +274,22 @@ def _stop_pool(pool) -> None:
 
 
 @contextlib.contextmanager
-def open_executor(*, workers: int | None = None,
-                  scheduler: str | None = None) -> Iterator[Executor]:
+def open_executor(*, workers: int | None = None, scheduler: str | None = None,
+                  scheduler_timeout: float | None = None) -> Iterator[Executor]:
     """The executor the command line asks for: in-process by default, a process pool with
     ``workers``, or a dask.distributed cluster at ``scheduler`` (an address such as
-    ``tcp://10.0.0.5:8786``)."""
+    ``tcp://10.0.0.5:8786``), waiting at most ``scheduler_timeout`` [s] to reach it (default:
+    dask's ``distributed.comm.timeouts.connect``, 30 s unless configured)."""
     if workers is not None and scheduler is not None:
         raise ParameterError("--workers and --scheduler exclude each other; give one.")
+    if scheduler_timeout is not None:
+        if scheduler is None:
+            raise ParameterError("--scheduler-timeout is how long to wait for a scheduler: "
+                                 "give one with --scheduler ADDRESS.")
+        if isinstance(scheduler_timeout, bool) or not (
+                isinstance(scheduler_timeout, (int, float)) and 0 < scheduler_timeout < 1e6):
+            raise ParameterError(f"--scheduler-timeout = {scheduler_timeout!r} is not "
+                                 "allowed; it must be a number of seconds, > 0 and < 1e6.")
     if scheduler is not None:
         try:
             from distributed import Client
@@ -292,13 +301,15 @@ def open_executor(*, workers: int | None = None,
             # Not the default client: the sweep goes through its executor alone, and a Client
             # that fails to connect would leave dask set to a distributed scheduler it never
             # undoes (every later dask computation of the process would then fail).
-            client = Client(scheduler, set_as_default=False)
+            options = {} if scheduler_timeout is None else {"timeout": scheduler_timeout}
+            client = Client(scheduler, set_as_default=False, **options)
         except (OSError, ValueError, TimeoutError) as exc:
             raise ParameterError(
                 f"--scheduler {scheduler!r}: no scheduler could be reached there "
                 f"({type(exc).__name__}: {exc}); "
                 "give the address of a dask.distributed scheduler in the form tcp://HOST:PORT "
-                "and check that the scheduler is running.") from exc
+                "and check that the scheduler is running (--scheduler-timeout SECONDS sets "
+                "how long to wait for it).") from exc
         with client:
             yield client.get_executor()
         return
