@@ -193,9 +193,13 @@ def test_table_6_1_from_simulated_packings():
     # Thesis 6.1.3 / Table 6.1 quote rho = 0.60, 0.62, 0.63 for sigma = 0.00, 0.22, 0.30 (to
     # two digits) and, at phi = 0.50, eta_0.00/eta_0.22 = 1.78, eta_0.00/eta_0.30 = 2.28
     # (Sengun) and 1.49, 1.76 ((6.17)). Our log-normal packings (3000 particles, walls,
-    # 3 seeds) reach rho within 0.01 of the thesis' (about 0.607, 0.616, 0.623), but their
-    # spread in rho is smaller than the thesis' rounded 0.60 -> 0.63, and the ratios, steep in
-    # phi_m, come out smaller (about 1.3, 1.55 Sengun; 1.2, 1.38 (6.17)), in the same order.
+    # 3 seeds) reach rho within 0.01 of the thesis' (0.606, 0.616, 0.623), but their spread
+    # in rho is smaller than the thesis' rounded 0.60 -> 0.63, and the ratios, steep in
+    # phi_m, come out smaller: 1.32, 1.60 (Sengun) and 1.21, 1.38 ((6.17)), each +- 0.01-0.02
+    # (the study's viscosity_ratio_error, from the spread over the seeds), in the same order.
+    # Those are the values docs/microstructure.rst quotes; they are checked here to three
+    # times their error, and the thesis' are checked to lie beyond them (the documented
+    # disagreement), rather than a band wide enough to hold both.
     # Most log-normal packings stop at the relocation's max_rounds unconverged (flagged in
     # converged): they are included here.
     scene = viscosity_scene([
@@ -209,15 +213,17 @@ def test_table_6_1_from_simulated_packings():
     np.testing.assert_allclose(rho, [0.60, 0.62, 0.63], atol=0.012)
     assert rho[0] < rho[1] < rho[2]
     r = ds["viscosity_ratio"].sel(compare_phi=0.5, numerator="0.00")
-    # The thesis' rounding (+-0.005 on each rho) allows 1.45 ... 2.6 for (6.17)'s 0.00/0.30
-    # ratio; ours (about 1.38) lies just below: our rho rises by about 0.016 from equal
-    # spheres to sigma = 0.30, the thesis' by 0.03. Honest tolerance: within 30 % of the
-    # thesis' values, and smaller than them.
-    for m, thesis in (("sengun", {"0.22": 1.78, "0.30": 2.28}),
-                      ("modified-n", {"0.22": 1.49, "0.30": 1.76})):
+    err = ds["viscosity_ratio_error"].sel(compare_phi=0.5, numerator="0.00")
+    for m, thesis, quoted in (("sengun", {"0.22": 1.78, "0.30": 2.28},
+                               {"0.22": 1.32, "0.30": 1.60}),
+                              ("modified-n", {"0.22": 1.49, "0.30": 1.76},
+                               {"0.22": 1.21, "0.30": 1.38})):
         for d, value in thesis.items():
             ours = float(r.sel(model=m, denominator=d))
-            assert value * 0.7 < ours < value
+            e = float(err.sel(model=m, denominator=d))
+            assert 0.0 < e < 0.05
+            assert abs(ours - quoted[d]) < 3.0 * e + 0.005  # + the docs' rounding
+            assert ours + 3.0 * e < value
     for m in ("sengun", "modified-n"):
         assert 1.0 < float(r.sel(model=m, denominator="0.22")) \
             < float(r.sel(model=m, denominator="0.30"))
