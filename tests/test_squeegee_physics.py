@@ -283,3 +283,20 @@ def test_a_pressure_beyond_the_floats_is_inf_and_one_just_inside_is_finite():
         assert riemer.riemer_pressures(1e-200, 1.0, 0.02, 1e-3) == (math.inf, math.inf)
         p_sq, _ = riemer.riemer_pressures(1e-155, 1.0, 1e-3, 1.0)
     assert p_sq == pytest.approx(6e307, rel=1e-15, abs=0.0)
+
+
+# The classification of every setting the thesis names, as docs/squeegee.rst tabulates it
+# (the thesis' statements conflict: no band in (A omega, A omega^2) agrees with all of them).
+@pytest.mark.parametrize("f, a_mm, expected", [
+    (50, "0.35", "too-weak"), (80, "0.31", "too-weak"), (100, "0.21", "too-weak"),
+    (100, "0.26", "suitable"), (120, "0.30", "too-strong"), (150, "0.23", "too-strong"),
+    (200, "0.15", "too-strong"), (150, "0.38", "too-strong"), (200, "0.24", "too-strong"),
+    (150, "0.2", "too-strong"), (100, "0.35", "too-strong"), (50, "0.8", "too-weak")])
+def test_the_settings_the_thesis_names_are_classified_as_the_docs_tabulate(f, a_mm, expected):
+    name, _ = ProcessWindow().classify_one(float(f), float(a_mm) * 1e-3, 0.015)
+    assert name == expected
+    text = open(__file__.replace("tests/test_squeegee_physics.py", "docs/squeegee.rst"),
+                encoding="utf-8").read()
+    row = f"{f} Hz, {a_mm} mm"
+    line = next(x for x in text.splitlines() if x.startswith(row + " "))
+    assert expected.replace("-", " ") in line

@@ -400,6 +400,15 @@ def three_particle_force(radius, mean_gap, offset, velocity, viscosity):
 
     smallest at ``dh = 0``: evenly spaced particles feel the least force. Computed from the
     second (product) form, with ``h^2 - dh^2 = (h - dh)(h + dh)``; ``|offset| < mean_gap``.
+
+    (4.1) is as the thesis prints it in 4.1 ("detail see Chapter 6"): each term is a
+    regularised form of the force *across* the line of centres, (6.26)
+    ``pi eta_0 u r ln(r/delta)``, although three particles on a line moving along it squeeze
+    their gaps, where the squeeze force (6.22) ``1.5 pi eta_0 u r^2 / delta`` applies
+    (:func:`lubrication_force_along_equal`): summed over the two gaps it is
+    ``1.5 pi eta_0 u r^2 2h / (h^2 - dh^2)``, also smallest at ``dh = 0``. The thesis'
+    conclusion holds either way, but the magnitudes of (4.1) are not those of (6.22): cite
+    them as (4.1).
     """
     import numpy as np
 

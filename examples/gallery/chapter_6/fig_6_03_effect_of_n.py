@@ -4,13 +4,14 @@ Figure 6.3 — the effect of the exponent n on the viscosity
 
 The thesis' modified model (6.14),
 
-.. math:: \\eta_r = \\exp\\left\\{\\frac{S\\,\\phi_m}{2(n-1)}
+.. math:: \\eta_r = \\exp\\left\\{\\frac{5\\,\\phi_m}{2(n-1)}
           \\left[\\left(1-\\frac{\\phi}{\\phi_m}\\right)^{1-n} - 1\\right]\\right\\},
           \\qquad 1 < n \\le 2,
 
-drawn for n = 2, 1.8, 1.6, 1.4 and 1.0 with :math:`\\phi_m = 0.60` (equal spheres, the
-thesis' loose random packing). n = 2 is Mooney's model (6.3) and n → 1 is the
-Krieger–Dougherty model (6.5); the thesis prints no values for this figure, so the check
+(the thesis' text prints the factor 5 as "S", a misreading: (6.14a) and (6.17) have 5), drawn
+for n = 2, 1.8, 1.6, 1.4 and 1.0 with :math:`\\phi_m = 0.60` (equal spheres, the thesis'
+loose random packing). n = 2 is Mooney's model (6.3) and n → 1 is the Krieger–Dougherty
+model (6.4) with [η] = 5/2; the thesis prints no values for this figure, so the check
 is against those two closed forms.
 """
 
@@ -42,6 +43,6 @@ krieger = float(solderpaste.load("viscosity", "krieger-dougherty").relative_visc
 compare([
     Comparison(f"eta_r at phi = {phi_used:.3f}, n = 2 (Mooney, 6.3)", thesis=mooney, ours=ours[2.0],
                rtol=1e-12, source="(6.14) with n = 2"),
-    Comparison(f"eta_r at phi = {phi_used:.3f}, n = 1 (Krieger-Dougherty, 6.5)", thesis=krieger,
+    Comparison(f"eta_r at phi = {phi_used:.3f}, n = 1 (Krieger-Dougherty, 6.4)", thesis=krieger,
                ours=ours[1.0], rtol=1e-12, source="(6.14) as n -> 1"),
 ], title="Figure 6.3: the limits of (6.14)")
