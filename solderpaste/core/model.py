@@ -15,13 +15,53 @@ def _rebuild(cls: type, params: dict[str, Any]) -> Model:
     return cls(**params)
 
 
+def _check_shadowing(cls: type) -> None:
+    """Refuse a parameter that ``self.<name>`` cannot read (``__getattr__`` only runs where
+    ordinary lookup fails), unless the class declares it in ``shadowed_parameters``."""
+    names = [getattr(p, "name", None) for p in cls.parameters]
+    declared = cls.shadowed_parameters
+    if isinstance(declared, str) or not all(isinstance(d, str) for d in declared):
+        raise TypeError(f"{cls.__qualname__}.shadowed_parameters = {declared!r} must be a tuple "
+                        "of parameter names (strings).")
+    if "shadowed_parameters" in vars(cls):
+        stray = [d for d in declared if d not in names]
+        if stray:
+            raise TypeError(f"{cls.__qualname__}.shadowed_parameters names "
+                            f"{', '.join(map(repr, stray))}, which "
+                            f"{'is' if len(stray) == 1 else 'are'} not among its "
+                            f"parameters ({', '.join(map(repr, names)) or 'none'}).")
+    for name in names:
+        if not isinstance(name, str) or name in declared:
+            continue
+        owners = [k for k in cls.__mro__ if name in vars(k)]
+        if not owners:
+            continue
+        owner = owners[-1]  # where the name comes from: the interface, for an override
+        what = type(vars(owner)[name]).__name__
+        what = {"function": "a method", "property": "a property"}.get(what, f"a {what}")
+        raise TypeError(
+            f"{cls.__qualname__}: parameter {name!r} has the name of {owner.__qualname__}."
+            f"{name} ({what}), so self.{name} reads that, not the parameter's value. Rename "
+            f"the parameter, or read it as self._params[{name!r}] in the class (and as "
+            f"model.params[{name!r}] outside) and declare it: shadowed_parameters = "
+            f"({name!r},).")
+
+
 class Model:
     """A named, parametrised model: the common base of every plugin family.
 
     Subclasses set the class variables ``kind``, ``name`` (the kebab-case registry key),
     ``summary`` (one line), ``references`` and ``parameters`` (a tuple of
     :class:`~solderpaste.core.parameters.Parameter`). Instances are immutable; parameters are
-    given as keywords, validated on construction and readable as attributes.
+    given as keywords, validated on construction and readable as attributes
+    (``model.fractions``) and as :attr:`params`.
+
+    A parameter named like an attribute of the class or of its family's interface (``mean`` of
+    a size distribution, ``acceleration`` of a motion law, ``name``, ``params``) cannot be read
+    as an attribute: the attribute wins. Such a class is refused with a :class:`TypeError` when
+    it is defined, unless it lists the parameter in ``shadowed_parameters``, saying that it
+    reads the value as ``self._params[...]`` (the built-in ``normal`` distribution does, for
+    its ``mean`` and ``std``).
     """
 
     kind: ClassVar[str] = ""
@@ -29,6 +69,13 @@ class Model:
     summary: ClassVar[str] = ""
     references: ClassVar[tuple[str, ...]] = ()
     parameters: ClassVar[tuple[Parameter, ...]] = ()
+    #: Parameters whose names the class knowingly gives to another attribute (a property or
+    #: method of the interface): read as ``self._params[name]``, never ``self.<name>``.
+    shadowed_parameters: ClassVar[tuple[str, ...]] = ()
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        _check_shadowing(cls)
 
     def __init__(self, **params: Any) -> None:
         specs = {p.name: p for p in self.parameters}

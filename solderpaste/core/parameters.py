@@ -15,6 +15,7 @@ from fractions import Fraction
 from typing import Any
 
 from solderpaste.core.errors import ParameterError
+from solderpaste.core.units import accepted_units, declared_unit_problem
 
 __all__ = ["Parameter", "broadcast_together", "real_array"]
 
@@ -32,7 +33,11 @@ class Parameter:
     default : object
         Value used when none is given; ``None`` with ``optional=True`` means "not set".
     units : str
-        UDUNITS string of the SI unit (``"1"`` for dimensionless), as written to datasets.
+        UDUNITS string of the coherent SI unit (``"1"`` for dimensionless), as written to
+        datasets: SI symbols with integer exponents (``"m/s2"``, ``"kg/m3"``, ``"W/m/K"``);
+        a prefixed or non-SI unit (``"mm"``, ``"cP"``) is refused (``ValueError``). A value
+        may be given as a string in any unit of :data:`solderpaste.core.units.UNITS` for a
+        unit in that table (``"20 mm/s"``), in the declared unit itself for any other.
     description : str
         One line, for docs, ``solderpaste list`` and error messages.
     kind : {"float", "int", "str", "bool", "floats"}
@@ -62,6 +67,10 @@ class Parameter:
     def __post_init__(self) -> None:
         if self.kind not in _KINDS:
             raise ValueError(f"Parameter kind must be one of {_KINDS}, not {self.kind!r}")
+        problem = (declared_unit_problem(self.units) if isinstance(self.units, str) else
+                   f"units = {self.units!r} is not a string; give one such as 'm' or '1'")
+        if problem is not None:
+            raise ValueError(f"Parameter {self.name!r}: {problem}.")
 
     # -- description -------------------------------------------------------------------------
     def allowed(self) -> str:
@@ -77,7 +86,9 @@ class Parameter:
                     "floats": "a list of finite real numbers"}[self.kind]
             text = what + self._range_text()
             if self.kind in ("float", "floats") and self.units not in ("", "1"):
-                text += f" in {self.units} (or a string with a unit, e.g. '1 {self.units}')"
+                # Only a unit in the table converts; any other is given in itself alone.
+                some = "a unit, e.g." if len(accepted_units(self.units)) > 1 else "the unit,"
+                text += f" in {self.units} (or a string with {some} '1 {self.units}')"
         return text + (" (or unset)" if self.optional else "")
 
     def _range_text(self) -> str:

@@ -14,7 +14,9 @@ plugin name), so two distributions may use the same entry-point name (``farris``
 from __future__ import annotations
 
 import importlib
+import inspect
 import re
+import sys
 import threading
 import warnings
 from collections.abc import Iterable
@@ -43,6 +45,32 @@ KINDS: dict[str, str] = {
     "study": "solderpaste.core.study:Study",
 }
 
+#: The kernels each family's interface calls and leaves to its implementations (the methods of
+#: the interface that raise NotImplementedError): a class must override every one. Checked,
+#: with the signatures, when a model is loaded (never when listing).
+REQUIRED_KERNELS: dict[str, tuple[str, ...]] = {
+    "distribution": ("_support", "_pdf", "_cdf"),
+    "relaxation": ("_relax",),
+    "viscosity": ("_log_relative_viscosity",),
+    "motion": ("_displacement", "_velocity", "_acceleration", "_turning_points"),
+    "flow-curve": ("_shear_stress",),
+    "resistance": ("_squeeze", "_shear"),
+    "study": ("run",),
+}
+
+#: The hooks with safe defaults each interface calls: their signatures are checked where a
+#: class overrides them.
+HOOKS: dict[str, tuple[str, ...]] = {
+    "distribution": ("_sf", "_ppf", "_isf", "_atoms", "_breakpoints", "_partial_moment",
+                     "_moment", "_sample", "_volume_weighted", "_positive_at_zero"),
+    "relaxation": ("expected_sweeps", "unconverged_advice", "start_advice"),
+    "viscosity": ("_relative_viscosity", "max_solid_fraction", "max_packing_from_density"),
+    "motion": ("_inverse", "minimum_velocity", "passage_bound"),
+    "flow-curve": ("_viscosity", "kinks"),
+    "resistance": ("_error", "_gap_measure", "lubrication_limit"),
+    "study": (),
+}
+
 _KEBAB = re.compile(r"^[a-z0-9]+(-[a-z0-9]+)*$")
 
 
@@ -60,7 +88,7 @@ class PluginEntry:
 
     def load_class(self) -> type:
         """Import and return the implementation class (checked against its interface)."""
-        return _import_target(self)
+        return _import_target(self, _registry)
 
 
 def _import_object(path: str) -> Any:
@@ -74,7 +102,10 @@ def _import_object(path: str) -> Any:
 _class_cache: dict[PluginEntry, type] = {}
 
 
-def _import_target(entry: PluginEntry) -> type:
+def _import_target(entry: PluginEntry, registry: Registry | None = None) -> type:
+    """The class ``entry`` names, checked: a subclass of its family's interface, with the
+    family's kernels implemented and callable as the interface calls them, and named by its
+    registry key; else :class:`PluginError` naming the entry point and the distribution."""
     if entry in _class_cache:
         return _class_cache[entry]
     try:
@@ -95,8 +126,115 @@ def _import_target(entry: PluginEntry) -> type:
             f"{entry.kind} {entry.name!r} from distribution {entry.distribution!r}: "
             f"{entry.target!r} is not a subclass of {interface_path}."
         )
+    if interface is not None:
+        _check_kernels(entry, cls, interface)
+    _check_name(entry, cls, registry)
     _class_cache[entry] = cls
     return cls
+
+
+def _where(entry: PluginEntry) -> str:
+    return (f"{entry.kind} {entry.name!r} from distribution {entry.distribution!r} (entry point "
+            f"{entry.plugin!r}): class {entry.target!r}")
+
+
+def _plain(sig: inspect.Signature) -> str:
+    """A signature as the author writes it, without (string) annotations."""
+    params = [p.replace(annotation=inspect.Parameter.empty) for p in sig.parameters.values()]
+    return str(sig.replace(parameters=params, return_annotation=inspect.Signature.empty))
+
+
+def _check_kernels(entry: PluginEntry, cls: type, interface: type) -> None:
+    """Refuse, at load, a required kernel left unimplemented, or a kernel (or overridden hook)
+    whose signature does not accept the arguments the interface passes: found otherwise only
+    at first use, as a bare NotImplementedError or TypeError naming no plugin."""
+    required = REQUIRED_KERNELS.get(entry.kind, ())
+    for name in (*required, *HOOKS.get(entry.kind, ())):
+        base = inspect.getattr_static(interface, name, None)
+        if base is None:
+            continue  # not in this version's interface
+        own = inspect.getattr_static(cls, name)
+        base_sig = inspect.signature(base)
+        shown = f"def {name}{_plain(base_sig)}"
+        if own is base:
+            if name in required:
+                raise PluginError(
+                    f"{_where(entry)} does not implement {name}, a kernel every {entry.kind} "
+                    f"must implement ({interface.__name__} calls it and has no default); add "
+                    f"{shown}.")
+            continue
+        if isinstance(own, staticmethod):
+            function, bound = own.__func__, False
+        elif isinstance(own, classmethod):
+            function, bound = own.__func__, True
+        elif inspect.isfunction(own):
+            function, bound = own, True
+        elif isinstance(own, property) or not (callable(own) or hasattr(own, "__get__")):
+            raise PluginError(f"{_where(entry)}: {name} is a {type(own).__name__}, not a "
+                              f"method; {interface.__name__} calls it, as {shown}.")
+        else:
+            continue  # a callable or descriptor of its own making (partialmethod, a jit)
+        try:
+            sig = inspect.signature(function)
+        except (TypeError, ValueError):
+            continue  # a signature Python cannot read (a compiled function)
+        # The interface passes its own parameters after self: positional ones positionally,
+        # keyword-only ones by keyword (e.g. _relax(state, rng, *, tolerance, recorder)).
+        passed = [p for p in list(base_sig.parameters.values())[1:]
+                  if p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)]
+        args = [p.name for p in passed if p.kind != p.KEYWORD_ONLY]
+        kwargs = [p.name for p in passed if p.kind == p.KEYWORD_ONLY]
+        try:
+            sig.bind(*([cls] if bound else []), *args, **dict.fromkeys(kwargs))
+        except TypeError as exc:
+            call = ", ".join([*args, *(f"{k}=..." for k in kwargs)])
+            raise PluginError(
+                f"{_where(entry)}: {name}{_plain(sig)} cannot be called as "
+                f"{interface.__name__} calls it, {name}({call}) ({exc}); define it as "
+                f"{shown}.") from None
+
+
+def _check_name(entry: PluginEntry, cls: type, registry: Registry | None) -> None:
+    """Refuse a class whose ``name`` is not its registry key: datasets record ``cls.name``,
+    and a name that loads nothing (or another model) cannot be run again. A class registered
+    under a second key is allowed where its own name loads it, here or among the built-ins."""
+    own = getattr(cls, "name", None)
+    if own == entry.name:
+        return
+    known: list[tuple[str, str, str]] = []  # (kind, name, target)
+    if registry is not None:
+        known += [(e.kind, e.name, e.target) for e in registry._entries.values()]
+    if isinstance(own, str) and own:
+        known += _builtin_provides()
+    for kind, name, target in known:
+        if (kind, name) == (entry.kind, own) and _names_class(target, cls):
+            return
+    raise PluginError(
+        f"{_where(entry)} has name = {own!r}, not its registry key {entry.name!r}; datasets "
+        f"record the class's name and load the model by it again, so set name = "
+        f"{entry.name!r} in the class (the same as in its Provides).")
+
+
+def _names_class(target: str, cls: type) -> bool:
+    """Whether ``target`` ("module:Class") is ``cls``, without importing anything new."""
+    module, _, attr = target.partition(":")
+    obj = sys.modules.get(module)
+    for part in attr.split("."):
+        obj = getattr(obj, part, None)
+    return obj is cls
+
+
+_builtins: list[tuple[str, str, str]] | None = None
+
+
+def _builtin_provides() -> list[tuple[str, str, str]]:
+    """The built-ins' (kind, name, target), which every installation of this version has."""
+    global _builtins
+    if _builtins is None:
+        from solderpaste import builtins
+
+        _builtins = [(p.kind, p.name, p.target) for p in builtins.solderpaste_register()]
+    return _builtins
 
 
 class Registry:
@@ -182,11 +320,22 @@ class Registry:
                  if i.plugin_name == key]
         for impl in impls:
             try:
-                provided = list(impl.function() or [])
+                provided = impl.function()
             except Exception as exc:
                 warnings.warn(f"solderpaste plugin entry point {name!r} from distribution "
                               f"{dist!r} raised in solderpaste_register and was skipped: "
                               f"{type(exc).__name__}: {exc}", PluginWarning, stacklevel=3)
+                continue
+            if provided is None:
+                provided = []
+            if isinstance(provided, hookspecs.Provides) or not isinstance(provided,
+                                                                         (list, tuple)):
+                # One Provides is a tuple too: iterated, it gave a warning per field.
+                what = ("a single Provides" if isinstance(provided, hookspecs.Provides)
+                        else f"{type(provided).__name__} {provided!r}"[:120])
+                warnings.warn(f"{where}: solderpaste_register returned {what}; return a list "
+                              "of Provides (e.g. [Provides(kind, name, target, summary)]). "
+                              "Nothing of it was registered.", PluginWarning, stacklevel=3)
                 continue
             for item in provided:
                 self._add_entry(item, name, dist, version)
@@ -240,7 +389,7 @@ class Registry:
             raise PluginError(f"unknown {kind} {name!r}; {one_of(name, self.names(kind))}") from None
 
     def load_class(self, kind: str, name: str) -> type:
-        return _import_target(self.get(kind, name))
+        return _import_target(self.get(kind, name), self)
 
     def load(self, kind: str, name: str, /, **params: Any) -> Any:
         """An instance of ``kind``/``name`` with validated parameters."""

@@ -10,17 +10,25 @@ The conversion is correctly rounded: ``"15 um"`` is the float nearest to 15e-6, 
 being chaotic, then relaxes to another state). The number and the unit's factor are taken as
 exact fractions and rounded once; only the degree, whose factor ``pi/180`` is irrational, is a
 float product.
+
+A parameter declares its unit as the coherent SI unit (:func:`declared_unit_problem` says
+which strings are). For a key of :data:`UNITS`, or a spelling of one (``"s-1"`` for
+``"1/s"``), a value may be written in any of the units listed there; for any other SI unit
+(``"kg"``, ``"W/m/K"``, ``"F/m"``), in that unit itself only (``"1 kg"``): no conversion is
+known.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from fractions import Fraction
 
 from solderpaste.core.errors import ParameterError
 
-__all__ = ["UNITS", "split_quantity", "to_si"]
+__all__ = ["SI_SYMBOLS", "UNITS", "accepted_units", "declared_unit_problem", "split_quantity",
+           "to_si"]
 
 _ONE = Fraction(1)
 _MILLI = Fraction(1, 10**3)
@@ -59,6 +67,72 @@ UNITS: dict[str, dict[str, Fraction | float]] = {
     "N/m": {"N/m": _ONE, "mN/m": _MILLI},
 }
 
+#: Every spelling in :data:`UNITS` with factor 1 (``"s-1"``, ``"m/s^2"``, ``"Pa.s"``), and the
+#: table key it spells.
+_SPELLING = {alias: key for key, family in UNITS.items() for alias, factor in family.items()
+             if factor == 1}
+
+#: The symbols a declared unit is built from: the SI base units (the kilogram, not the gram),
+#: the SI derived units with special names, and ``percent`` (UDUNITS' dimensionless 0.01, for
+#: tables given in percent).
+SI_SYMBOLS = frozenset({
+    "m", "kg", "s", "A", "K", "mol", "cd",
+    "rad", "sr", "Hz", "N", "Pa", "J", "W", "C", "V", "F", "ohm", "Ω", "S", "Wb", "T", "H",
+    "lm", "lx", "Bq", "Gy", "Sv", "kat", "percent",
+})
+
+#: One factor of a declared unit: a symbol (or the 1 of "1/s") with an optional integer
+#: exponent, UDUNITS style ("m2", "m^2", "s-1", "m^-3").
+_FACTOR = re.compile(r"^(?P<symbol>[A-Za-zΩ]+|1)(?P<exponent>\^?-?\d+)?$")
+_SEPARATOR = re.compile(r"\s*[/.*]\s*|\s+")
+
+
+@functools.lru_cache(maxsize=None)
+def declared_unit_problem(units: str) -> str | None:
+    """Why ``units`` cannot be a parameter's declared unit, or ``None`` if it can.
+
+    A declared unit is ``"1"`` (or ``""``) for a dimensionless parameter, else a product of
+    :data:`SI_SYMBOLS` with integer exponents, joined by spaces, ``.``, ``*`` or ``/``
+    (``"m/s2"``, ``"Pa s"``, ``"kg/m3"``, ``"W/m/K"``): the coherent SI unit, in which the
+    code computes and the datasets record. A prefixed or non-SI unit (``"mm"``, ``"cP"``,
+    ``"deg"``) is refused with the SI unit to declare instead.
+    """
+    if not isinstance(units, str):
+        return f"units = {units!r} is not a string; give one such as 'm' or '1'"
+    if units in ("", "1") or units in UNITS or units in _SPELLING:
+        return None
+    for key, family in UNITS.items():
+        if units in family:
+            return (f"units = {units!r} is not the SI unit; declare {key!r} (a scene may still "
+                    f"give '1 {units}', converted to {key} once)")
+    bad = [f for f in _SEPARATOR.split(units) if not _is_si_factor(f)]
+    if bad:
+        shown = ", ".join(repr(f) if f else "an empty factor (a stray space or separator)"
+                          for f in bad)
+        return (f"units = {units!r} is not a coherent SI unit: {shown} "
+                f"{'is' if len(bad) == 1 else 'are'} not one of the symbols "
+                f"{', '.join(sorted(SI_SYMBOLS))} with an integer exponent; declare the SI unit, "
+                "e.g. 'm', 'kg/m3', 'W/m/K', or '1' when dimensionless")
+    return None
+
+
+def _is_si_factor(factor: str) -> bool:
+    match = _FACTOR.match(factor)
+    if match is None:
+        return False
+    if match.group("symbol") == "1":
+        return not match.group("exponent")
+    return match.group("symbol") in SI_SYMBOLS
+
+
+def accepted_units(units: str) -> dict[str, Fraction | float]:
+    """The unit strings a value of a parameter declared in ``units`` may be given in, with
+    their factors to ``units``: the whole family of :data:`UNITS` for a unit in the table (or
+    one of its spellings), else ``units`` itself alone."""
+    key = _SPELLING.get(units, units)
+    return UNITS.get(key) or {units: _ONE}
+
+
 _QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
 
 
@@ -81,18 +155,19 @@ def to_si(text: str, units: str, *, name: str, owner: str) -> float:
 
     Raises :class:`ParameterError` naming the parameter, the value and the accepted units.
     """
-    accepted = UNITS.get(units)
+    accepted = accepted_units(units)
     parsed = split_quantity(text)
-    if accepted is None or parsed is None:
-        allowed = f"a number in {units}" + (
-            f" or a string with one of the units {', '.join(accepted)}" if accepted else "")
+    if parsed is None:
         raise ParameterError(f"{owner}: parameter {name!r} = {text!r} is not allowed; give "
-                             f"{allowed}.")
+                             f"a number in {units} or a string with "
+                             + (f"one of the units {', '.join(accepted)}" if len(accepted) > 1
+                                else f"the unit, e.g. '1 {units}'") + ".")
     number, unit = parsed[0], parsed[1] or units
     if unit not in accepted:
         raise ParameterError(
             f"{owner}: parameter {name!r} = {text!r} has unit {unit!r}, which is not a unit of "
-            f"{units}; use one of {', '.join(accepted)}.")
+            f"{units}" + (f"; use one of {', '.join(accepted)}." if len(accepted) > 1 else
+                          f" solderpaste converts; give the value in {units} ('1 {units}')."))
     factor = accepted[unit]
     try:
         if isinstance(factor, Fraction) and isinstance(number, Fraction):

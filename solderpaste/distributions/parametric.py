@@ -232,6 +232,7 @@ class NormalDistribution(SizeDistribution):
     summary: ClassVar[str] = "Normal radii (5.8) truncated at r > 0"
     references: ClassVar[tuple[str, ...]] = (
         "Thesis 5.3.1, (5.8)-(5.10), Figure 5.10; Appendix 1, flag 2",)
+    shadowed_parameters: ClassVar[tuple[str, ...]] = ("mean", "std")  # the properties
     parameters: ClassVar[tuple[Parameter, ...]] = (
         Parameter("mean", 1.0, "m", "mean radius of the untruncated normal parent", low=0.0,
                   low_inclusive=False),
@@ -764,6 +765,7 @@ class LognormalDistribution(SizeDistribution):
     summary: ClassVar[str] = "Log-normal radii, density (5.12), by mean/std of r or of ln r"
     references: ClassVar[tuple[str, ...]] = (
         "Thesis 5.3.1, (5.11)-(5.16), Figure 5.11; Appendix 1, flag 3",)
+    shadowed_parameters: ClassVar[tuple[str, ...]] = ("mean", "std")  # the properties
     parameters: ClassVar[tuple[Parameter, ...]] = (
         Parameter("mean", None, "m", "mean radius E[R]", low=0.0, low_inclusive=False,
                   optional=True),

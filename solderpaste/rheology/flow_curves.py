@@ -259,6 +259,7 @@ class CassonCurve(FlowCurve):
     references = ("Casson (1959)", "Lapasin (1994), J. Electronic Materials 23, 525",
                   "thesis (2.1)")
     parameters = (_YIELD, _ETA_INF)
+    shadowed_parameters = ("yield_stress",)  # read through the property below
 
     def _shear_stress(self, rate):
         # sqrt(eta) sqrt(rate): the product eta rate may overflow or underflow where its root
@@ -314,6 +315,7 @@ class HerschelBulkleyCurve(FlowCurve):
     summary = "Herschel-Bulkley (1926) tau = tau_0 + K gamma_dot^n"
     references = ("Herschel & Bulkley (1926), Kolloid-Zeitschrift 39, 291",)
     parameters = (_YIELD, _K, _N)
+    shadowed_parameters = ("yield_stress",)  # read through the property below
 
     def _shear_stress(self, rate):
         return self.yield_stress + _scaled_power(self.consistency, rate, self.power_law_index)
@@ -408,6 +410,7 @@ class NewtonianCurve(FlowCurve):
     summary = "Newtonian liquid tau = eta gamma_dot"
     references = ("Newton (1687)",)
     parameters = (Parameter("viscosity", 100.0, "Pa s", "the constant viscosity eta", low=0.0),)
+    shadowed_parameters = ("viscosity",)  # FlowCurve.viscosity is the public method
 
     def _shear_stress(self, rate):
         return self._params["viscosity"] * rate
@@ -464,6 +467,7 @@ class CrossCurve(FlowCurve):
     name = "cross"
     summary = "Cross (1965) eta = eta_inf + (eta_0 - eta_inf)/(1 + (lambda gamma_dot)^m)"
     references = ("Cross (1965), J. Colloid Sci. 20, 417",)
+    shadowed_parameters = ("zero_shear_viscosity",)  # read through the property below
     parameters = (_ETA_0, _ETA_INF_CC, _LAMBDA,
                   Parameter("rate_exponent", 1.0, "1", "exponent m of the rate", low=0.0,
                             low_inclusive=False))
@@ -564,6 +568,7 @@ class CarreauCurve(FlowCurve):
                "(1 + (lambda gamma_dot)^a)^((n-1)/a)")
     references = ("Carreau (1972), Trans. Soc. Rheol. 16, 99",
                   "Yasuda, Armstrong & Cohen (1981), Rheol. Acta 20, 163")
+    shadowed_parameters = ("zero_shear_viscosity",)  # read through the property below
     parameters = (_ETA_0, _ETA_INF_CC, _LAMBDA,
                   Parameter("power_law_index", 0.3, "1", _N.description, low=0.0),
                   Parameter("yasuda_exponent", 2.0, "1", "exponent a of the transition (2: "
