@@ -389,6 +389,9 @@ def _rerun(args) -> int:
         raise ArchiveError(f"group {args.group!r} of {args.archive} records no scene "
                            "(solderpaste_scene attribute); it cannot be re-run.")
     scene = json.loads(text)
+    stored_plugins = _plugin_origins(info.attrs)
+    if stored_plugins is not None:
+        _check_plugins_installed(stored_plugins, args.archive, args.group)
     with open_executor(workers=args.workers) as executor:
         fresh = run_scene(scene, executor=executor, progress=not args.quiet)
     if args.output:
@@ -399,26 +402,44 @@ def _rerun(args) -> int:
     for ds in (a, b):
         ds.attrs.pop("solderpaste_version", None)
         ds.attrs.pop("source", None)
+    # Which distribution provided each model is compared; its version is not (as the core's
+    # own version is not): a new release may compute the same numbers, which the comparison
+    # of the values decides. Version changes are said beside the verdict.
+    plugin_lines: list[str] = []
+    versions_note = ""
+    fresh_plugins = _plugin_origins(b.attrs)
+    if stored_plugins is not None and fresh_plugins is not None:
+        a.attrs.pop(_PLUGINS_ATTR, None)
+        b.attrs.pop(_PLUGINS_ATTR, None)
+        plugin_lines = _plugin_differences(stored_plugins, fresh_plugins)
+        versions_note = _version_changes(stored_plugins, fresh_plugins)
     # A variable this version adds (a coordinate recording more of what was computed) says
     # nothing against the stored result: it is named, and the stored variables are compared.
     added = sorted(set(b.variables) - set(a.variables))
     b = b.drop_vars(added)
     extra = f"; new in this version, not compared: {', '.join(added)}" if added else ""
-    if a.identical(b):
+    if a.identical(b) and not plugin_lines:
         print(f"re-ran {args.group!r} ({info.study}, seed {info.seed}): identical to the stored "
               f"result (timings and history aside{extra})")
+        if versions_note:
+            print(versions_note)
         return 0
     apart = {name: _relative_difference(a[name], b[name])
              for name in set(a.variables) & set(b.variables) if not a[name].identical(b[name])}
-    same_attrs = a.attrs == b.attrs and set(a.variables) == set(b.variables)
+    same_attrs = (a.attrs == b.attrs and set(a.variables) == set(b.variables)
+                  and not plugin_lines)
     if same_attrs and apart and all(d <= args.rtol for d in apart.values()):
         worst = max(apart, key=apart.get)
         print(f"re-ran {args.group!r} ({info.study}, seed {info.seed}): agrees with the stored "
               f"result to --rtol {args.rtol:g} (largest relative difference "
               f"{apart[worst]:.3g}, in {worst}; timings and history aside{extra})")
+        if versions_note:
+            print(versions_note)
         return 0
     print(f"re-ran {args.group!r}: the result DIFFERS from the stored one "
           f"(stored by {stored.attrs.get('source', '?')}).", file=sys.stderr)
+    for line in plugin_lines:
+        print(f"  {line}", file=sys.stderr)
     for name in sorted(set(a.variables) | set(b.variables)):
         if name not in a.variables or name not in b.variables:
             print(f"  {name}: only in the {'new' if name in b.variables else 'stored'} result",
@@ -432,7 +453,101 @@ def _rerun(args) -> int:
         if a.attrs.get(key) != b.attrs.get(key):
             print(f"  attribute {key}: {a.attrs.get(key)!r} -> {b.attrs.get(key)!r}",
                   file=sys.stderr)
+    if versions_note:
+        print(f"  {versions_note}", file=sys.stderr)
     return EXIT_RERUN_DIFFERS
+
+
+#: The attribute recording which distribution (and version) provided the study and each model.
+_PLUGINS_ATTR = "solderpaste_plugins"
+
+
+def _plugin_origins(attrs) -> dict[str, dict[str, str]] | None:
+    """A Dataset's ``solderpaste_plugins`` as ``{"kind/name": {"distribution", "version"}}``,
+    or None where it is missing or not that (an archive of another writer)."""
+    import json
+
+    text = attrs.get(_PLUGINS_ATTR)
+    if not isinstance(text, str):
+        return None
+    try:
+        origins = json.loads(text)
+    except ValueError:
+        return None
+    if not isinstance(origins, dict) or not all(
+            isinstance(v, dict) and isinstance(k, str) and "/" in k for k, v in origins.items()):
+        return None
+    return {k: {"distribution": str(v.get("distribution", "unknown")),
+                "version": str(v.get("version", "unknown"))} for k, v in origins.items()}
+
+
+def _check_plugins_installed(origins: dict[str, dict[str, str]], archive, group: str) -> None:
+    """Refuse, before any work, a rerun that needs a model or study not installed here, naming
+    the distribution to install for each and the version the stored result used."""
+    from solderpaste.core.errors import PluginError
+    from solderpaste.core.registry import KINDS, get_registry
+
+    reg = get_registry()
+    missing: dict[tuple[str, str], list[str]] = {}
+    for key, origin in origins.items():
+        kind, _, name = key.partition("/")
+        if kind in KINDS and name in reg.names(kind):
+            continue
+        missing.setdefault((origin["distribution"], origin["version"]), []).append(
+            f"{kind} {name!r}")
+    if not missing:
+        return
+    needs, named = [], []
+    for (dist, version), what in missing.items():
+        named += what
+        target = f" for {', '.join(what)}" if len(missing) > 1 else ""
+        if dist == "unknown":
+            needs.append(f"install the plugin that provides {', '.join(what)} (its "
+                         "distribution was not recorded)")
+        else:
+            needs.append(f"install {dist} ({version} was used: pip install "
+                         f"'{dist}=={version}'){target}")
+    raise PluginError(f"group {group!r} of {archive} was computed with {', '.join(named)}, "
+                      f"which {'is' if len(named) == 1 else 'are'} not installed here; "
+                      + "; ".join(needs) + ", then rerun (`solderpaste list` shows what is "
+                      "installed).")
+
+
+def _plugin_differences(old: dict[str, dict[str, str]], new: dict[str, dict[str, str]]
+                        ) -> list[str]:
+    """One line for each model or study that the new result took from another distribution
+    than the stored one did, or that only one of them used."""
+    lines = []
+    for key in sorted(set(old) | set(new)):
+        kind, _, name = key.partition("/")
+        if key not in new:
+            lines.append(f"{kind} {name!r}: only used by the stored result "
+                         f"(from {old[key]['distribution']})")
+        elif key not in old:
+            lines.append(f"{kind} {name!r}: only used by the new result "
+                         f"(from {new[key]['distribution']})")
+        elif old[key]["distribution"] != new[key]["distribution"]:
+            lines.append(f"{kind} {name!r}: from {old[key]['distribution']} in the stored "
+                         f"result, from {new[key]['distribution']} now")
+    return lines
+
+
+def _version_changes(old: dict[str, dict[str, str]], new: dict[str, dict[str, str]]) -> str:
+    """A note of the distributions whose version changed since the stored result (empty if
+    none): information, not a difference of the result."""
+    changed: dict[tuple[str, str, str], list[str]] = {}
+    for key in sorted(set(old) & set(new)):
+        was, now = old[key], new[key]
+        if was["distribution"] == now["distribution"] and was["version"] != now["version"]:
+            kind, _, name = key.partition("/")
+            changed.setdefault((was["distribution"], was["version"], now["version"]),
+                               []).append(f"{kind} {name!r}")
+    if not changed:
+        return ""
+    parts = [f"{dist} {was} -> {now} ({', '.join(what)})"
+             for (dist, was, now), what in changed.items()]
+    return ("note: versions changed since the stored result (not a difference of the result; "
+            "the values were compared): " + "; ".join(parts))
 
 
 def _deliver(ds, scene, output, group, plot_dir, quiet) -> None:

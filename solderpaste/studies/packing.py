@@ -70,11 +70,12 @@ _CLASSES = Parameter("size_classes", 11, "1", "classes of the particle size hist
 _SEEDS = Parameter("seeds", 3, "1", "independent packings per grid point (a seed dimension)",
                    kind="int", low=1, high=10 ** 4)
 
+#: One powder and one relaxation, unswept (packing-sweep sweeps distribution parameters).
 _SLOTS = (
     ModelSlot("distribution", many=False, required=True,
-              description="the powder's size distribution"),
+              description="the powder's size distribution", swept_dimensions=False),
     ModelSlot("relaxation", many=False, required=False, default=("relocation",),
-              description="the relaxation algorithm"),
+              description="the relaxation algorithm", swept_dimensions=False),
 )
 _LABEL = Parameter("label", None, "", "the powder's label in the distribution coordinate",
                    kind="str", optional=True)
@@ -354,12 +355,29 @@ def _settings(scene: Scene) -> dict[str, Any]:
     return out
 
 
-def _model(scene: Scene, kind: str) -> tuple[str, dict[str, Any]]:
+def _model(scene: Scene, kind: str, study: Study) -> tuple[str, dict[str, Any]]:
+    """The scene's one ``kind`` model of ``study`` as (name, parameters); a swept parameter
+    is refused, saying what ``study`` sweeps and where the sweep can be run instead."""
     choice = scene.models[kind][0]
-    if choice.sweeps:
-        raise SceneError(f"this study takes one {kind}; {choice.label()!r} sweeps "
-                         f"{', '.join(choice.sweeps)} (use packing-sweep for sweeps).")
-    return choice.name, dict(choice.params)
+    if not choice.sweeps:
+        return choice.name, dict(choice.params)
+    swept = ", ".join(choice.sweeps)
+    each = "one value" if len(choice.sweeps) == 1 else "one value each"
+    can = sorted(study.sweepable)
+    if any(slot.kind == "distribution" and slot.swept_dimensions for slot in study.model_slots):
+        can.append("the powders' numeric parameters")
+    sweeps = f"{study.name} sweeps {' and '.join(can)}" if can else \
+        f"{study.name} sweeps nothing"
+    if kind == "relaxation":
+        raise SceneError(
+            f"{study.name}: relaxation {choice.label()!r} sweeps {swept}, but relaxation "
+            f"parameters cannot be swept in {study.name} ({sweeps}). Give {swept} {each}; to "
+            "compare relaxation settings, run relaxation-comparison with one [models] "
+            "relaxation table per setting.")
+    raise SceneError(
+        f"{study.name}: {kind} {choice.label()!r} sweeps {swept}, but {study.name} packs one "
+        f"powder ({sweeps}). Give {swept} {each}, or sweep the powder's parameters in "
+        "packing-sweep.")
 
 
 def _attrs_of(var: Output, **extra) -> dict[str, Any]:
@@ -459,7 +477,7 @@ class PackingStudy(Study):
         from solderpaste.packing.statistics import size_histogram
 
         settings = _settings(scene)
-        dist, relax = _model(scene, "distribution"), _model(scene, "relaxation")
+        dist, relax = _model(scene, "distribution", self), _model(scene, "relaxation", self)
         n = scene.parameters["n_particles"]
         check_packing_size([n])
         wanted = scene.outputs
@@ -571,9 +589,6 @@ def _union_sweeps(choices, reg) -> dict[str, tuple[list[Any], Parameter]]:
             values = list(sweep.values)
             if key in dims:  # one dimension, the union of the values; NaN where not run
                 values = sorted(set(dims[key][0]) | set(values))
-            if key in ("distribution", "seed", "n_particles", "contacts", "tolerance"):
-                raise SceneError(f"a distribution parameter named {key!r} cannot be swept here: "
-                                 "the name is taken by a dimension of the study.")
             if specs[key].kind not in ("float", "int"):
                 raise SceneError(f"distribution parameter {key!r} cannot be swept here (only "
                                  "numbers can).")
@@ -624,11 +639,12 @@ class PackingSweep(Study):
         ModelSlot("distribution", many=True, required=True,
                   description="the powders (their numeric parameters may be swept)"),
         ModelSlot("relaxation", many=False, required=False, default=("relocation",),
-                  description="the relaxation algorithm"),
+                  description="the relaxation algorithm", swept_dimensions=False),
     )
     model_options = (_LABEL,)
     parameters = (_N, _BOUNDARY, _RHO0, _TOL, _SHAPE, _MAX_SWEEPS, _SEEDS, _GAP, _WALL, _CORE)
     sweepable = frozenset({"n_particles"})
+    dataset_names = ("distribution", "distribution_name", "seed", "contacts")
     outputs = (_O_RHO, _O_POWDER, _O_CORE, _O_DEFICIT, _O_Z, _O_FREQ, _O_SPREAD, _O_WALL,
                _O_ERR, _O_SWEEPS, _O_CONV)
     default_outputs = ("packing_density", "powder_packing_density", "contact_number",
@@ -649,7 +665,7 @@ class PackingSweep(Study):
 
         reg = get_registry()
         settings = _settings(scene)
-        relax = _model(scene, "relaxation")
+        relax = _model(scene, "relaxation", self)
         choices = scene.models["distribution"]
         sweep_dims = _union_sweeps(choices, reg)
         places = _fixed_places(choices, sweep_dims, reg)
@@ -796,7 +812,7 @@ class PackingConvergence(Study):
         import xarray as xr
 
         settings = _settings(scene)
-        dist, relax = _model(scene, "distribution"), _model(scene, "relaxation")
+        dist, relax = _model(scene, "distribution", self), _model(scene, "relaxation", self)
         n_values = list(scene.values("n_particles"))
         check_packing_size(n_values)
         tolerances = sorted(scene.values("tolerance"), reverse=True)

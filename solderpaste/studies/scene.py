@@ -22,7 +22,9 @@ A parameter is a scalar, a list, or a ``{start, stop, num}`` grid (``spacing = "
 geometric one); each list or grid of a sweepable parameter becomes a dimension of the Dataset,
 so its values must differ (after conversion to SI units). Everything is validated before any
 work starts; an unknown study, model, parameter or output is refused with the valid ones
-listed and a did-you-mean suggestion, a sweep that repeats a value with the value named.
+listed and a did-you-mean suggestion, a sweep that repeats a value with the value named, a
+swept model parameter whose name the study's Dataset uses already (an output, a dimension)
+with the name and what holds it.
 """
 
 from __future__ import annotations
@@ -183,6 +185,7 @@ def load_scene(source: Any) -> Scene:
         raise SceneError(f"{where}: title = {title!r} must be a string.")
 
     models = _parse_models(raw.get("models", {}), study, reg, where)
+    _check_swept_names(study, models, where)
     parameters = _parse_parameters(raw.get("parameters", {}), study, where)
     outputs, plots = _parse_outputs(raw.get("outputs", {}), study, where)
 
@@ -261,6 +264,31 @@ def _parse_models(table: Any, study: type, reg: Any, where: str) -> dict[str, li
                              "distinct label = \"...\" or distinct parameters.")
         out[kind] = choices
     return out
+
+
+def _check_swept_names(study: type, models: dict[str, list[ModelChoice]], where: str) -> None:
+    """Refuse a swept model parameter whose name the study's Dataset uses already.
+
+    A swept model parameter becomes a dimension named after it (unless its slot says
+    otherwise), and one Dataset cannot have a dimension and an output variable, or two
+    dimensions, of one name: found only after every point was computed, the clash would lose
+    the work."""
+    taken = study.taken_names()
+    for slot in study.model_slots:
+        if not slot.swept_dimensions:
+            continue
+        for choice in models.get(slot.kind, ()):
+            for key in choice.sweeps:
+                if key not in taken:
+                    continue
+                instead = (" or list one model per value, each with its own label = \"...\","
+                           if slot.many else " (to compare values, run one scene per value),")
+                raise SceneError(
+                    f"{where}: {slot.kind} model {choice.label()!r} sweeps its parameter "
+                    f"{key!r}, but study {study.name!r} has {taken[key]} named {key!r} "
+                    "already: a swept model parameter becomes a Dataset dimension named after "
+                    f"it, and one Dataset cannot hold both. Give {key} one value{instead} "
+                    "or rename the parameter in the plugin that declares it.")
 
 
 def _parse_model(item: Any, kind: str, reg: Any, options: dict[str, Parameter],

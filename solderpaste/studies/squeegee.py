@@ -11,6 +11,7 @@ dimension named after it (``amplitude``, ``frequency``, ``speed``) and is swept 
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import time
@@ -31,6 +32,9 @@ TIME = "elapsed_time"
 
 _MOTION = ModelSlot("motion", many=False, required=False, default=({"name": "sinusoidal"},),
                     description="the squeegee motion law; list-valued parameters are swept")
+#: One law, unswept (stroke-event-accuracy sweeps its own time_step only).
+_ONE_MOTION = dataclasses.replace(_MOTION, swept_dimensions=False,
+                                  description="the squeegee motion law (single values)")
 
 _REGIME_ATTRS = {"flag_values": [-1, 0, 1, 2],
                  "flag_meanings": "unknown always_forward instantaneous_stop backward",
@@ -74,11 +78,9 @@ class _LawSweep:
         if self.choice.sweeps and not allow_sweeps:
             raise SceneError(f"{study}: the motion law sweeps {', '.join(self.choice.sweeps)}; "
                              "this study analyses one law — give single values.")
+        # A swept parameter named like something of the study's Dataset was refused when the
+        # scene was loaded (Study.taken_names).
         self.dims = {k: (list(s.values), specs[k]) for k, s in self.choice.sweeps.items()}
-        for key in self.dims:
-            if key in ("time", TIME, "position", "event", "reference_position", "time_step"):
-                raise SceneError(f"{study}: a motion parameter named {key!r} cannot be swept "
-                                 "here: the name is taken by a dimension of the study.")
         self.points = self.choice.points()
         self.shape = tuple(len(v) for v, _ in self.dims.values())
 
@@ -186,6 +188,7 @@ class SqueegeeStroke(Study):
     summary = "Tip and paste-roll displacement, velocity and events against time"
     title = "The vibrating-squeegee printing stroke (thesis Figures 3.2-3.4, 3.12, 3.13)"
     model_slots = (_MOTION,)
+    dataset_names = (TIME, "event", "reference_position")
     parameters = (
         Parameter("time", {"start": 0.0, "stop": 0.03, "num": 601}, "s",
                   "times at which the motion is given; their range is the analysed stroke"),
@@ -369,6 +372,7 @@ class ApertureLevelling(Study):
     summary = "How often each position of an aperture is levelled, and condition (3.24)"
     title = "Aperture levelling by a vibrating squeegee (thesis Figures 3.14-3.16, (3.24))"
     model_slots = (_MOTION,)
+    dataset_names = ("position",)
     parameters = (
         Parameter("aperture_start", 2e-3, "m", "position of the aperture's leading edge"),
         Parameter("aperture_width", 0.4e-3, "m", "width of the aperture along the stroke",
@@ -713,7 +717,7 @@ class StrokeEventAccuracy(Study):
     name = "stroke-event-accuracy"
     summary = "Error against run time of a sampled stroke analysis against the exact events"
     title = "Sampled against exact analysis of the printing stroke: error against run time"
-    model_slots = (_MOTION,)
+    model_slots = (_ONE_MOTION,)
     parameters = (
         Parameter("time_step", {"start": 1e-3, "stop": 1e-6, "num": 7, "spacing": "log"}, "s",
                   "sampling step of the sampled analysis", low=0.0, low_inclusive=False),

@@ -169,6 +169,7 @@ class ViscosityCurves(_ViscosityStudy):
                                        optional=True))
     parameters = (_PHI, _PHI_M, _RHO, _OUTSIDE)
     sweepable = frozenset({"phi", "phi_m", "packing_density"})
+    dataset_names = ("model", "model_name", "model_parameters", "model_phi_m", "point_error")
     outputs = (_ETA, _LOG_ETA, _MAX, _WALL)
     default_outputs = ("relative_viscosity", "max_solid_fraction")
     plots = {"curves": "solderpaste.plot.viscosity:plot_viscosity_curves"}
@@ -341,9 +342,6 @@ def _union_sweeps(choices, reg) -> dict[str, tuple[list[Any], Parameter]]:
             if key in dims and dims[key][0] != values:
                 raise SceneError(f"models sweep parameter {key!r} over different values "
                                  f"({dims[key][0]} and {values}); one dimension needs one set.")
-            if key in ("model", "phi", "phi_m", "packing_density", "powder"):
-                raise SceneError(f"a model parameter named {key!r} cannot be swept here: the "
-                                 "name is taken by a dimension of the study.")
             dims[key] = (values, specs[key])
     return dims
 
@@ -361,6 +359,8 @@ class ViscosityRatio(_ViscosityStudy):
     name = "viscosity-ratio"
     summary = "Ratios of relative viscosity between powders of different phi_m (Table 6.1)"
     title = "Relative viscosity ratios between powders (thesis Table 6.1)"
+    model_slots = (ModelSlot("viscosity", many=True, required=True, swept_dimensions=False,
+                             description="the viscosity models to compare (single values)"),)
     model_options = (_LABEL, Parameter("phi_m", None, "1", "this model's phi_m for each powder "
                                        "(one per powder)", kind="floats", low=0.0, high=1.0,
                                        low_inclusive=False, optional=True))
@@ -495,7 +495,7 @@ class ViscosityWorkPrecision(Study):
     summary = "Error against run time of the integrated form (6.10) against its closed forms"
     title = "Work-precision of the integrated Sudduth form (6.10)"
     model_slots = (ModelSlot("viscosity", many=False, required=False,
-                             default=({"name": "sudduth"},),
+                             default=({"name": "sudduth"},), swept_dimensions=False,
                              description="the integrating model (sudduth and its options)"),)
     parameters = (
         Parameter("n", [0.0, 1.0, 1.5, 2.0], "1", "exponent n of (6.10)", low=0.0, high=2.0),
