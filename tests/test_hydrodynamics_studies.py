@@ -14,7 +14,7 @@ from solderpaste.hydrodynamics import thesis, wall
 
 SMALL = {
     "lubrication-accuracy": {"gap": [1e-3, 0.01, 0.1, 1.5], "size_ratio": [0.25, 1.0],
-                             "reference_terms": 160, "repeats": 1},
+                             "reference_terms": 240, "repeats": 1},
     "resistance-work-precision": {"terms": [16, 32, 64], "size_ratio": [0.5, 1.0],
                                   "gap": [1e-3, 0.01, 0.1, 1.0], "reference_terms": 160,
                                   "repeats": 1},
@@ -46,7 +46,7 @@ def test_lubrication_accuracy_is_the_models_against_the_exact_function():
     thesis_model = thesis.ThesisAsymptote()
     got = ds["squeeze_relative_error"].sel(model="thesis (6.21), (6.23)", gap=0.1,
                                            size_ratio=1.0)
-    exact = jo.X11A(0.1, 1.0, terms=160)  # the scene's reference_terms
+    exact = jo.X11A(0.1, 1.0, terms=240)  # the scene's reference_terms
     assert float(got) == pytest.approx(thesis_model.squeeze(0.1, 1.0) / exact - 1, rel=1e-9)
     assert float(got) == pytest.approx(-0.380, abs=1e-3)     # "about 40 % low"
     # each order of Jeffrey & Onishi's near-contact form helps at xi = 1e-3

@@ -41,11 +41,13 @@ def extreme_cases() -> list[QualityCase]:
 
 
 def work_precision_scenes(fast: bool) -> list[dict]:
-    """Error of the Jeffrey-Onishi series against its number of terms, with run time."""
+    """Error of the Jeffrey-Onishi series against its number of terms, with run time; the
+    reference is the series at 400 terms (the study's default), whose own estimate is kept."""
     return [{
         "study": "resistance-work-precision",
         "title": "Error against run time: the Jeffrey-Onishi resistance series",
         "parameters": {"terms": [16, 32, 64, 128] if fast else [16, 24, 32, 48, 64, 96, 128],
-                       "size_ratio": [0.1, 1.0, 4.0], "reference_terms": 160, "repeats": 1},
-        "outputs": {"variables": ["max_relative_error", "max_error_estimate", "wall_time"]},
+                       "size_ratio": [0.1, 1.0, 4.0], "repeats": 1},
+        "outputs": {"variables": ["max_relative_error", "max_error_estimate",
+                                  "reference_error_estimate", "wall_time"]},
     }]

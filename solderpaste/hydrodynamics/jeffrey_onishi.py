@@ -31,18 +31,23 @@ The numbers ``P`` are computed once per process in float64 by a vectorised readi
 recurrence (:func:`coefficient_table`, 0.1-1 s for the default 240 terms, 2 s for 400) and
 checked in the tests against the same recurrence in exact rational arithmetic
 (:func:`exact_coefficients`). Every evaluation checks its own convergence: the estimate
-(:func:`resistance`) is the largest change of the remainder over the last 3/8 of the terms.
+(:func:`resistance`) is the spread of the remainder's partial sums over the last half of the
+terms plus a geometric bound on the slow tail of an unequal pair, at least the error against
+400 terms for every ``terms`` from 8 to 240, ``lam`` from 0.01 to 20 and ``xi`` from ``1e-4``
+to 10.
 
 With 240 terms (the default) the error against the exact bispherical solutions for equal
 spheres (Stimson & Jeffery 1926, Brenner 1961) is below 2e-8 relative at every gap from
-``1e-6`` to ``10`` (2.2e-7 with 160), and the convergence estimate stays below the default
-``rtol`` of 1e-4 for size ratios from 0.005 to 20 at every gap (8.6e-5 at ``lam = 20``;
-with 160 terms it passed 1e-4 from ``lam ~ 13``). The series needs ``terms >> max(lam,
-1/lam)``: beyond ``lam = 20`` the small sphere sees the large one as a wall (use the
-``sphere-wall`` model there), and below ``lam ~ 0.003`` the near-contact tail of a vanishing
-partner is not summed to ``rtol`` (``Y11A``'s estimate is 2e-4 at ``lam = 1e-3`` and 4e-4 at
-``1e-6``, ``xi = 1e-6``, where the value, 0.9993, even dips below Stokes' drag of 1 by about
-as much): the estimate says so, and the default ``unconverged = "warn"`` warns.
+``1e-6`` to ``10`` (2.2e-7 with 160). The convergence estimate stays below the default
+``rtol`` of 1e-4 at every gap for size ratios from about 0.02 to 13 (``Y11A``: 7.5e-5 at
+``lam = 0.02``, 4.7e-5 at 13); beyond, the default warns: ``Y11A``'s estimate is 1.3e-4 at
+``lam = 16``, 1.4e-4 at 20 and 2.7e-4 at 0.01 (the error against 400 terms there is 2e-5 to
+4e-5: the estimate is cautious, by a factor of up to 4). The series needs ``terms >>
+max(lam, 1/lam)``: beyond ``lam = 20`` the small sphere sees the large one as a wall (use the
+``sphere-wall`` model there), and below ``lam ~ 0.01`` the near-contact tail of a vanishing
+partner is not summed to ``rtol`` (at ``xi = 1e-6`` the value of ``Y11A`` at ``lam = 1e-6``,
+0.9993, even dips below Stokes' drag of 1): the estimate says so, and the default
+``unconverged = "warn"`` warns; raise ``terms`` (up to 400) there.
 
 References
 ----------
@@ -432,7 +437,31 @@ def _geometry(xi):
 
 
 _CHUNK = 8192
-_CHECKPOINTS = (5, 6, 7)  # eighths of the remainder's terms: the convergence check's partial sums
+_WINDOW_SUMS = 16     # partial sums sampled over the last half of the terms
+_WINDOW_WEIGHT = 0.75  # weights of the estimate's two parts, from the measurement below
+_TRANSIENT_WEIGHT = 4.0
+
+
+def _transient_envelope(d, lam):
+    """``(M, rho)``: the last coefficients' envelope ``max_j |d_j| rho^(J-j)``, ``J/2 <= j <=
+    J``, and the rate ``rho = (1 + mu)^-2``, ``mu = min(lam, 1/lam)``, at which the
+    coefficients of an unequal pair settle onto their lubrication form (the reason the series
+    needs ``terms >> max(lam, 1/lam)``)."""
+    import numpy as np
+
+    lam = np.atleast_1d(lam)
+    J = d.shape[0]
+    rho = (1.0 + np.minimum(lam, 1.0 / lam)) ** -2.0
+    j = np.arange(J // 2, J + 1, dtype=float)[:, None]
+    M = np.max(np.abs(d[J // 2 - 1:J]) * rho[None, :] ** (J - j), axis=0)
+    return M, rho
+
+
+def _window(J: int):
+    """The partial sums ``S_m`` (``m`` terms of the remainder) the estimate compares with."""
+    import numpy as np
+
+    return np.unique(np.linspace(J / 2, J, _WINDOW_SUMS + 1).astype(int))
 
 
 def resistance(function: str, xi, lam, *, terms: int = DEFAULT_TERMS):
@@ -445,8 +474,23 @@ def resistance(function: str, xi, lam, *, terms: int = DEFAULT_TERMS):
     Returns
     -------
     value, error : numpy.ndarray [1]
-        ``error`` is the largest change of the remainder sum over its last 3/8 terms: a
-        convergence estimate, not a bound.
+        ``error`` estimates the truncation error of the remainder sum ``S_J = sum_{j<=J}
+        d_{2j} x^j``, ``J = terms/2``, from two parts:
+
+        .. math::
+
+            0.75 \\max_{J/2 \\le m \\le J} |S_m - S_J|
+            + 4\\, \\frac{M x^{J+1}}{1 - \\rho x}, \\qquad
+            M = \\max_{J/2 \\le j \\le J} |d_{2j}| \\rho^{J-j},
+
+        the spread of 17 partial sums over the last half of the terms (the remainder's
+        coefficients oscillate in sign, so the last few partial sums can agree by chance) and
+        a geometric bound on the tail of a pair far from equal (``rho = (1 + mu)^-2``,
+        ``mu = min(lam, 1/lam)``). A convergence estimate, not a bound: the weights were
+        chosen so that it is at least the error against 400 terms at every ``terms`` from 8
+        to 240, ``lam`` from 0.01 to 20 and ``xi`` from ``1e-4`` to 10 (with a margin of
+        1.35 at the worst point; tests/test_resistance_error_estimate.py). The plain change
+        over the last 3/8 of the terms, used before, was up to 12 times too small.
     """
     import numpy as np
 
@@ -457,25 +501,28 @@ def resistance(function: str, xi, lam, *, terms: int = DEFAULT_TERMS):
     unique, inverse = np.unique(lam, return_inverse=True)
     d = _remainder_coefficients(function, unique, terms)       # (J, U)
     g1, g2, g3 = lubrication_coefficients(function, unique)
+    envelope, rho = _transient_envelope(d, unique)
     x, ratio, log_1mx = _geometry(xi)
     value = 1.0 + g1[inverse] * ratio - g2[inverse] * log_1mx - g3[inverse] * _h(x)
     error = np.empty_like(value)
     J = d.shape[0]
-    marks = {J * c // 8: i for i, c in enumerate(_CHECKPOINTS)}
+    marks = {int(m): i for i, m in enumerate(_window(J))}
     for start in range(0, xi.size, _CHUNK):
         sl = slice(start, start + _CHUNK)
         dd = d[:, inverse[sl]]
         xs = x[sl]
         power = np.ones_like(xs)
         acc = np.zeros_like(xs)
-        partial = np.empty((len(_CHECKPOINTS), xs.size))
+        partial = np.empty((len(marks), xs.size))
         for j in range(J):
             power = power * xs
             acc += dd[j] * power
             if j + 1 in marks:
                 partial[marks[j + 1]] = acc
         value[sl] += acc
-        error[sl] = np.max(np.abs(partial - acc[None, :]), axis=0)
+        r = rho[inverse[sl]]
+        error[sl] = _WINDOW_WEIGHT * np.max(np.abs(partial - acc[None, :]), axis=0) \
+            + _TRANSIENT_WEIGHT * envelope[inverse[sl]] * power * xs / (1.0 - r * xs)
     return value.reshape(shape), error.reshape(shape)
 
 
@@ -501,10 +548,11 @@ def contact_constant(function: str, lam, *, terms: int = DEFAULT_TERMS):
     d = _remainder_coefficients(function, lam.ravel(), terms)
     g1, g2, g3 = lubrication_coefficients(function, lam.ravel())
     sums = np.cumsum(d, axis=0)
-    J = d.shape[0]
-    partial = np.stack([sums[J * c // 8 - 1] for c in _CHECKPOINTS])
+    envelope, rho = _transient_envelope(d, lam.ravel())
+    partial = sums[_window(d.shape[0]) - 1]
     constant = 1.0 - g1 / 4.0 - g3 + sums[-1]
-    error = np.max(np.abs(partial - sums[-1]), axis=0)
+    error = _WINDOW_WEIGHT * np.max(np.abs(partial - sums[-1]), axis=0) \
+        + _TRANSIENT_WEIGHT * envelope / (1.0 - rho)
     if lam.ndim == 0:
         return float(constant[0]), float(error[0])
     return constant.reshape(lam.shape), error.reshape(lam.shape)

@@ -254,9 +254,13 @@ class ResistanceWorkPrecision(Study):
     """Error against run time of the Jeffrey-Onishi series for the number of terms.
 
     For each function (``X11A``, ``Y11A``), size ratio and number of ``terms``: the largest
-    relative error over the ``gap`` grid against ``reference_terms`` terms, the series' own
-    convergence estimate, the evaluation time with the coefficients cached, and the one-off
-    time to compute the coefficients (``setup_time``).
+    relative error over the ``gap`` grid against the series at ``reference_terms`` terms (by
+    default 400, the most the coefficients are computed to), the series' own convergence
+    estimate, the evaluation time with the coefficients cached, and the one-off time to compute
+    the coefficients (``setup_time``). The reference is not exact near contact: its largest
+    relative convergence estimate over the gaps is recorded as ``reference_error_estimate``
+    (with 400 terms over ``xi = 1e-4 ... 2``: at most 2.1e-6 for ``0.1 <= lam <= 2``, 6e-5 at
+    ``lam = 0.01``, 3.8e-5 at ``lam = 16``), and an error below it is not resolved.
     """
 
     name = "resistance-work-precision"
@@ -269,22 +273,28 @@ class ResistanceWorkPrecision(Study):
         Parameter("gap", {"start": 1e-4, "stop": 2.0, "num": 40, "spacing": "log"}, "1",
                   "scaled gaps xi over which the largest error is taken", low=0.0,
                   low_inclusive=False),
-        Parameter("reference_terms", 400, "1", "terms of the reference", kind="int", low=8,
-                  high=400),
+        Parameter("reference_terms", 400, "1", "terms of the reference series (its own "
+                  "convergence estimate is recorded as reference_error_estimate)", kind="int",
+                  low=8, high=400),
         Parameter("repeats", 3, "1", "timing repeats (the best is kept)", kind="int", low=1,
                   high=100),
     )
     sweepable = frozenset({"terms", "size_ratio", "gap"})
     outputs = (
         Output("max_relative_error", "1", "largest relative error over the gaps",
-               "against the series with reference_terms terms"),
+               "against the series with reference_terms terms; not resolved where below "
+               "reference_error_estimate"),
+        Output("reference_error_estimate", "1", "largest relative convergence estimate of "
+               "the reference over the gaps", "the reference's own error: the floor below which "
+               "max_relative_error is not resolved"),
         Output("max_error_estimate", "1", "largest relative convergence estimate over the gaps"),
         _WALL,
         Output("setup_time", "s", "time to compute the coefficients from scratch",
                "one-off cost per process of the recurrence for this many terms (a timing, "
                "like wall_time: it differs between runs)"),
     )
-    default_outputs = ("max_relative_error", "max_error_estimate", "wall_time")
+    default_outputs = ("max_relative_error", "max_error_estimate", "reference_error_estimate",
+                       "wall_time")
     plots = {"work-precision": "solderpaste.plot.hydrodynamics:plot_resistance_work_precision"}
 
     def run(self, scene: Scene, *, executor, progress: bool = False):
@@ -302,9 +312,11 @@ class ResistanceWorkPrecision(Study):
                              f"{ref_terms}; the reference must be the longest series.")
         functions = list(jo.FUNCTIONS)
         tasks = []
-        for function in functions:
-            for lv in lam:
-                reference, _ = jo.resistance(function, xi, lv, terms=ref_terms)
+        reference_error = np.empty((len(functions), lam.size))
+        for f, function in enumerate(functions):
+            for i, lv in enumerate(lam):
+                reference, estimate = jo.resistance(function, xi, lv, terms=ref_terms)
+                reference_error[f, i] = np.max(estimate / np.abs(reference))
                 for t in terms:
                     tasks.append((function, t, float(lv), xi, reference,
                                   scene.parameters["repeats"]))
@@ -318,6 +330,8 @@ class ResistanceWorkPrecision(Study):
             if name == "wall_time" or scene.wants(name):
                 values = np.array([r[key] for r in results]).reshape(shape)
                 data[name] = (dims, values, _attrs(self.output(name)))
+        data["reference_error_estimate"] = (dims[:2], reference_error,
+                                            _attrs(self.output("reference_error_estimate")))
         if scene.wants("setup_time"):
             setup = map_points(_setup_point, [(f, t) for f in functions for t in terms],
                                executor=executor, seed=scene.seed, progress=progress,
@@ -332,7 +346,9 @@ class ResistanceWorkPrecision(Study):
                                                    "long_name": "terms of the series"}),
         }
         ds = xr.Dataset(data, coords=coords)
-        ds.attrs.update({"reference_terms": int(ref_terms), "gap_min": float(xi.min()),
+        ds.attrs.update({"reference": f"the same resummed series at {int(ref_terms)} terms "
+                         "(jeffrey_onishi.resistance); its own error: reference_error_estimate",
+                         "reference_terms": int(ref_terms), "gap_min": float(xi.min()),
                          "gap_max": float(xi.max()), "num_gaps": int(xi.size)})
         return ds
 
