@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import sys
+import warnings
 
+import mpmath
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from solderpaste.core.errors import ParameterError
+from solderpaste.core.viscosity import log1m_ratio
 from solderpaste.viscosity import closed_form as cf
 from solderpaste.viscosity.sudduth import SudduthModel
 
@@ -34,19 +37,68 @@ def _max_rel_error(model, reference, phi_ms=PHI_M):
     return np.max(np.abs(got / want - 1.0))
 
 
+# s = -ln(1 - phi/phi_m) at 230 phi/phi_m from 1e-12 to 1 - 1e-13 (s up to 29.9)
+S_230 = -log1m_ratio(0.6 * np.concatenate([np.logspace(-12, np.log10(0.5), 115),
+                                           1.0 - np.logspace(np.log10(0.5), -13, 115)]), 0.6)
+
+
+def _integral_error(model, s=S_230):
+    """Max relative error of ``model.integral(s)`` against ``expm1((n-1) s)/(n-1)`` in mpmath
+    (50 digits), at the very float ``s``."""
+    rate = mpmath.mpf(model.n) - 1
+    with mpmath.workdps(50):
+        exact = np.array([float(mpmath.expm1(rate * x) / rate) if rate else x
+                          for x in map(mpmath.mpf, s)])
+    return np.max(np.abs(model.integral(s) / exact - 1.0))
+
+
 @pytest.mark.parametrize("n", sorted(CLOSED))
 def test_meets_its_closed_form(n):
-    # DOP853's global error on these quadratures stays below ~0.3 rtol (observed 0.25 rtol at
-    # n = 1.5 and 2, 0.08 rtol at n = 0; exact at n = 1, where y = s): bound 10 rtol.
+    # DOP853 (at rtol/3): observed 0.06 rtol at n = 1.5 and 2, 0.03 at n = 0, exact at n = 1
     model = SudduthModel(n=n)
-    assert _max_rel_error(model, CLOSED[n]) <= 10 * model.rtol + 1e-14
+    assert _max_rel_error(model, CLOSED[n]) <= model.rtol
 
 
 @pytest.mark.parametrize("method", ["RK45", "LSODA", "Radau"])
 def test_every_method_meets_the_closed_form(method):
-    # lower-order methods overshoot their local tolerance more (RK45 ~6 rtol, LSODA ~10 rtol)
     model = SudduthModel(n=1.5, rtol=1e-8, method=method)
-    assert _max_rel_error(model, CLOSED[1.5], phi_ms=(0.6,)) <= 100 * model.rtol
+    assert _max_rel_error(model, CLOSED[1.5], phi_ms=(0.6,)) <= model.rtol
+
+
+@pytest.mark.parametrize(("method", "n", "rtol"), [
+    # the worst cases of solve_ivp given rtol itself (audit of 230 phi up to 1 - 1e-13):
+    ("RK45", 1.5, 1e-3),      # 21 rtol: its 4th-order interpolant between steps
+    ("RK45", 5.0, 1e-4),      # 11 rtol
+    ("RK45", 0.5, 1e-12),     # 4.6 rtol
+    ("LSODA", 0.5, 1e-10),    # 2.7 rtol: error accumulated over its steps
+    ("LSODA", 1.0, 1e-12),    # y = s, yet 4e-13 from LSODA's interpolant: hence rtol >= 1e-12
+    ("DOP853", 2.0, 1e-2),    # 1.8 rtol
+    ("DOP853", 5.0, 1e-13),   # 0.34 rtol, rounding: DOP853 meets rtol down to 1e-13
+])
+def test_error_stays_below_rtol_for_every_method(method, n, rtol):
+    assert _integral_error(SudduthModel(n=n, rtol=rtol, method=method)) <= rtol
+
+
+@pytest.mark.parametrize("method", ["RK45", "LSODA"])
+def test_rk45_and_lsoda_refuse_rtol_they_cannot_meet(method):
+    with pytest.raises(ParameterError, match=rf"'rtol' = 5e-13 is not allowed with method = "
+                                             rf"'{method}'.*rtol >= 1e-12.*'DOP853'"):
+        SudduthModel(rtol=5e-13, method=method)
+    assert SudduthModel(rtol=1e-12, method=method).rtol == 1e-12
+    assert SudduthModel(rtol=1e-13, method="DOP853").rtol == 1e-13
+
+
+def test_radau_warns_before_an_integration_of_many_steps():
+    # about 0.4 (n - 1) s_max rtol^(-1/4) = 0.4 * 4 * 29.9 * 1e3 = 48 000 steps, ~20 s: the
+    # warning comes before the first step (made an error here, so none is taken).
+    model = SudduthModel(n=5.0, rtol=1e-12, method="Radau")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        with pytest.raises(RuntimeWarning, match=r"'Radau' at rtol = 1e-12 and n = 5.0 takes "
+                                                 r"about 4\.\d+e\+04 steps.*'DOP853'"):
+            model.integral(S_230)
+        model.replace(method="DOP853").integral(S_230)            # no warning
+        SudduthModel(n=1.5, rtol=1e-6, method="Radau").integral(S_230)
 
 
 def test_error_decreases_with_rtol():

@@ -7,11 +7,12 @@ scipy is imported only when the model is evaluated.
 from __future__ import annotations
 
 import math
+import warnings
 from typing import ClassVar
 
 import numpy as np
 
-from solderpaste.core.errors import SolderpasteError
+from solderpaste.core.errors import ParameterError, SolderpasteError
 from solderpaste.core.parameters import Parameter
 from solderpaste.core.viscosity import ViscosityModel, log1m_ratio
 from solderpaste.viscosity.closed_form import CrowdingFactorMixin, _kernel, _log1m_product
@@ -20,6 +21,33 @@ __all__ = ["SudduthModel"]
 
 #: Below this s the integral y(s) equals s to double precision (see SudduthModel.integral).
 _LINEAR = 1e-17
+
+#: The factor each method's ``rtol`` is multiplied by before it goes to solve_ivp, so that the
+#: error against the closed forms stays below ``rtol`` (measured: see SudduthModel, Accuracy).
+#: RK45 reads the values between its steps off its 4th-order interpolant, whose error is 21
+#: times the solver's tolerance at 1e-3 (11 at 1e-4, 4.7 at 1e-12; its step values are within
+#: 0.1 tolerance for n >= 1, 1.1 for n < 1); LSODA's error accumulates over its steps to 3.2
+#: times its tolerance, and its interpolant adds 4e-13 whatever the tolerance.
+_TIGHTEN = {"DOP853": 1.0 / 3.0, "RK45": 1.0 / 25.0, "Radau": 1.0, "LSODA": 1.0 / 10.0}
+#: The smallest ``rtol`` each method meets (RK45 and LSODA: see _TIGHTEN; solve_ivp takes no
+#: tolerance below 100 eps = 2.2e-14).
+_FINEST = {"DOP853": 1e-13, "RK45": 1e-12, "Radau": 1e-13, "LSODA": 1e-12}
+#: Radau (scipy) sizes its steps by a 3rd-order error estimate: about
+#: 0.4 max(1, (n - 1) s_max) rtol^(-1/4) steps of 0.3-0.8 ms each (measured, n in [0, 5],
+#: s_max up to 30). Beyond this many (a few seconds) it warns.
+_RADAU_STEPS = 5_000
+
+
+def _outside_stacklevel() -> int:
+    """The ``stacklevel``, for a warning given by the caller of this function, of the first
+    frame outside solderpaste: the warning points at the user's call, however deep the
+    model's evaluation chain is."""
+    import sys
+
+    frame, level = sys._getframe(1), 1
+    while frame is not None and frame.f_globals.get("__name__", "").startswith("solderpaste."):
+        frame, level = frame.f_back, level + 1
+    return level
 
 
 class SudduthModel(CrowdingFactorMixin, ViscosityModel):
@@ -56,8 +84,30 @@ class SudduthModel(CrowdingFactorMixin, ViscosityModel):
     set far below the smallest :math:`y` requested, so the error control is relative
     (``rtol``) everywhere, and the first step is no longer than the smallest :math:`s`. Below
     :math:`s = 10^{-17}` the integrand is 1 to a fraction of an ulp and :math:`y = s` needs no
-    step (see :meth:`integral`). The global error observed against the closed forms is
-    below :math:`0.3\,` ``rtol`` with DOP853 (6 ``rtol`` with RK45, 10 ``rtol`` with LSODA).
+    step (see :meth:`integral`).
+
+    Accuracy: the relative error of ``ln eta_r`` (that of :math:`y`) is below ``rtol`` with
+    every method. Measured against :math:`y = \operatorname{expm1}((n - 1)s)/(n - 1)` in
+    mpmath, at :math:`n` = 0, 0.5, 1, 1.5, 2, 3, 5, ``rtol`` = 1e-2, 1e-3, ..., 1e-13, and
+    :math:`s` up to 30 (:math:`\phi/\phi_m` up to :math:`1 - 10^{-13}`; 230 points, and
+    9 000 points for the worst case between steps), the largest error is 0.37 ``rtol`` with
+    DOP853 (0.19 for ``rtol <= 1e-3``), 0.62 with RK45 (0.37 at 1e-3, 0.2 for
+    ``rtol <= 1e-7``), 0.32 with LSODA and 0.27 with Radau. The tolerance handed to
+    :func:`~scipy.integrate.solve_ivp` is tighter than ``rtol`` where the solver's own
+    control falls short, because its error estimate is local and the values at the
+    requested :math:`s` are read off the method's interpolant between steps: RK45 gets
+    ``rtol/25`` (given ``rtol`` itself its 4th-order interpolant erred by up to 21 ``rtol``
+    at 1e-3, 4.7 at 1e-12), DOP853 ``rtol/3`` (1.8 ``rtol`` at 1e-2), LSODA ``rtol/10``
+    (its error accumulates over its steps to 3 ``rtol``), Radau ``rtol``. For the same
+    reason RK45 and LSODA refuse ``rtol < 1e-12``: RK45 would need a tolerance below
+    solve_ivp's floor of :math:`100\,\epsilon = 2.2\times10^{-14}`, and LSODA's interpolant
+    alone errs by :math:`4\times10^{-13}` (at :math:`n = 1`, where :math:`y = s`). The cost:
+    DOP853 takes about 1.15 times the steps it took at ``rtol``, RK45 1.9 times, LSODA a few
+    more. Radau sizes its steps by a 3rd-order error estimate, about
+    :math:`0.4\max(1, (n-1)s)\,\mathrm{rtol}^{-1/4}` of them: at :math:`n = 5` and
+    :math:`s = 30` 10 s at ``rtol = 1e-10`` and 30 s at 1e-13, where DOP853 takes 0.1 s;
+    it warns beyond 5 000 steps. Its Jacobian, zero (the right-hand side does not depend on
+    :math:`y`), is given, which saves only the difference quotients.
 
     Parameters
     ----------
@@ -70,7 +120,8 @@ class SudduthModel(CrowdingFactorMixin, ViscosityModel):
         ``phi_m`` is required. When set, ``phi_m`` is not needed and the domain is
         :math:`0 \le \phi < 1/k`.
     rtol : float [1], default 1e-10
-        Relative tolerance of the integrator, in [1e-13, 1e-2].
+        Relative tolerance: the relative error of ``ln eta_r`` is below it (see Accuracy
+        above), in [1e-13, 1e-2] ([1e-12, 1e-2] with RK45 and LSODA).
     method : {"DOP853", "RK45", "Radau", "LSODA"}, default "DOP853"
         The :func:`scipy.integrate.solve_ivp` method.
 
@@ -113,12 +164,31 @@ class SudduthModel(CrowdingFactorMixin, ViscosityModel):
                   choices=("DOP853", "RK45", "Radau", "LSODA")),
     )
 
+    def _check_parameters(self) -> None:
+        super()._check_parameters()
+        method, rtol = self._params["method"], self._params["rtol"]
+        if rtol < _FINEST[method]:
+            raise ParameterError(
+                f"{self._owner()}: parameter 'rtol' = {rtol!r} is not allowed with method = "
+                f"{method!r}: it keeps its error below rtol only for rtol >= "
+                f"{_FINEST[method]:g} (in [{_FINEST[method]:g}, 1e-2]). Use method = "
+                "'DOP853' for tighter tolerances, or loosen rtol."
+            )
+
     def integral(self, s):
         r"""``y(s) = \int_0^s e^{(n-1)t} dt`` [1] by :func:`scipy.integrate.solve_ivp`, at
         ``s >= 0`` (any shape); ``ln eta_r = ([eta]/k) y``.
 
+        The relative error is below ``rtol`` for every method (see the class's Accuracy).
         For ``s <= 1e-17`` the integrand is 1 to within a quarter ulp over the whole span,
-        and ``y = s`` is returned without a solver step."""
+        and ``y = s`` is returned without a solver step.
+
+        Warns
+        -----
+        RuntimeWarning
+            With ``method = "Radau"`` when the integration would take more than 5 000 steps
+            (a few seconds): large ``n``, tight ``rtol``, ``s`` far out (``phi`` near
+            ``phi_m``). The warning comes before the first step."""
         from scipy.integrate import solve_ivp
 
         s = np.asarray(s, dtype=float)
@@ -133,7 +203,8 @@ class SudduthModel(CrowdingFactorMixin, ViscosityModel):
             return out
         targets, where = np.unique(s[positive], return_inverse=True)
         rate = self._params["n"] - 1.0
-        rtol = self._params["rtol"]
+        method = self._params["method"]
+        rtol = self._params["rtol"] * _TIGHTEN[method]
         # y >= s * exp(min(0, n - 1) s) > 0 at the smallest target: an atol far below it
         # leaves the error control relative everywhere.
         smallest = targets[0] * math.exp(min(0.0, rate) * targets[0])
@@ -143,15 +214,30 @@ class SudduthModel(CrowdingFactorMixin, ViscosityModel):
         # longer than the smallest target the step grows geometrically (at most 10x a step),
         # a few steps per decade of s.
         first_step = min(float(targets[0]), 1e-2)
+        options = {}
+        if method == "Radau":
+            # The right-hand side does not depend on y: the Jacobian is 0, given rather than
+            # estimated by differences (it saves only those evaluations: the step count, set
+            # by Radau's 3rd-order error estimate, is what makes it slow).
+            options["jac"] = np.zeros((1, 1))
+            steps = 0.4 * max(1.0, rate * float(targets[-1])) * rtol ** -0.25
+            if steps > _RADAU_STEPS:
+                enough = (0.4 * max(1.0, rate * float(targets[-1])) / _RADAU_STEPS) ** 4
+                warnings.warn(
+                    f"{self._owner()}: method = 'Radau' at rtol = {self._params['rtol']!r} "
+                    f"and n = {self._params['n']!r} takes about {steps:.3g} steps up to s = "
+                    f"-ln(1 - k phi) = {float(targets[-1]):.4g} (0.3-0.8 ms each); 'DOP853' "
+                    f"meets the same rtol in milliseconds, or loosen rtol to {enough:.1g}.",
+                    RuntimeWarning, stacklevel=_outside_stacklevel())
 
         def rhs(t, y):
             return [math.exp(rate * t)]
 
-        sol = solve_ivp(rhs, (0.0, float(targets[-1])), [0.0], method=self._params["method"],
-                        t_eval=targets, rtol=rtol, atol=atol, first_step=first_step)
+        sol = solve_ivp(rhs, (0.0, float(targets[-1])), [0.0], method=method, t_eval=targets,
+                        rtol=rtol, atol=atol, first_step=first_step, **options)
         if not sol.success or sol.y.shape[1] != targets.size:
             raise SolderpasteError(
-                f"{self._owner()}: solve_ivp ({self._params['method']}) failed integrating "
+                f"{self._owner()}: solve_ivp ({method}) failed integrating "
                 f"(6.10) up to s = {targets[-1]!r}: {sol.message}"
             )
         out[positive] = sol.y[0][where]
