@@ -74,8 +74,12 @@ def packing_point(dist, relax, n_particles: int, settings: dict[str, Any], *, se
 
 
 def _unique_map(func, tasks: list[tuple], *, executor, seed: int, progress: bool,
-                description: str) -> list[Any]:
-    """``map_points`` over the distinct tasks only; results in the order of ``tasks``."""
+                description: str, needed=None) -> list[Any]:
+    """``map_points`` over the distinct tasks only; results in the order of ``tasks``.
+
+    ``needed`` (a flag per task): each distinct task is given, as its last argument, whether
+    any of its tasks is needed, so that ``func`` skips the others; they stay points of the
+    map, so that every task keeps its seed (point ``i``'s) whichever are needed."""
     index: dict[str, int] = {}
     unique: list[tuple] = []
     where = []
@@ -85,6 +89,11 @@ def _unique_map(func, tasks: list[tuple], *, executor, seed: int, progress: bool
             index[k] = len(unique)
             unique.append(t)
         where.append(index[k])
+    if needed is not None:
+        flags = [False] * len(unique)
+        for w, n in zip(where, needed):
+            flags[w] = flags[w] or bool(n)
+        unique = [(*t, n) for t, n in zip(unique, flags)]
     results = map_points(func, unique, executor=executor, seed=seed, progress=progress,
                          description=description)
     return [results[i] for i in where]
@@ -175,11 +184,24 @@ def _powders(scene: Scene) -> list[tuple[str, tuple[str, dict[str, Any]]]]:
 
 
 # -- microstructure -------------------------------------------------------------------------------
+#: The microstructure's per-particle and per-pair variables (of the first paste, at
+#: pair_threshold) and its means over the thresholds; with centre, box, gap_density,
+#: overlap_pairs and rdf they need a paste, the rest (packing_density, converged,
+#: radius_relative_std, separation_factor, radius, wall_time) the packing only.
+_FIRST_OUTPUTS = frozenset({"neighbour_number", "particle_mean_gap", "counted", "pair_first",
+                            "pair_second", "pair_gap", "pair_relative_gap"})
+_MEAN_OUTPUTS = frozenset({"mean_neighbour_number", "mean_gap"})
+
+
 def microstructure_point(dist, relax, n_particles: int, settings: dict[str, Any],
                          options: dict[str, Any], keep: bool, *, seed=None) -> dict[str, Any]:
     """One microstructure: a packing (memoised), dispersed, with its statistics.
 
-    ``keep`` returns the paste state and the per-pair arrays (the first packing's)."""
+    Only what ``options["wanted"]`` (the outputs; every one if absent) needs is computed:
+    no dispersal for the packing's own variables, the neighbour statistics of the thresholds
+    only for their means, those of ``pair_threshold`` only for the gap distribution and the
+    kept per-particle and per-pair variables. ``keep`` returns the packing state, and the
+    paste state and the per-pair arrays (the first packing's) where computed."""
     import numpy as np
 
     from solderpaste.core.errors import UndefinedStatisticWarning
@@ -188,6 +210,8 @@ def microstructure_point(dist, relax, n_particles: int, settings: dict[str, Any]
     from solderpaste.packing import paste_statistics as ps
 
     start = time.perf_counter()
+    want = set(options["wanted"]) if "wanted" in options else \
+        {o.name for o in MicrostructureStudy.outputs}
     if "state" in options:  # from an archive
         packed = {"state": options["state"], "converged": options["converged"],
                   "sampled": options["state"].radii,
@@ -198,9 +222,25 @@ def microstructure_point(dist, relax, n_particles: int, settings: dict[str, Any]
         res = packing_point(dist, relax, n_particles, settings, seed=seed)
         packed = {"state": res["state"], "converged": bool(res["history"].converged),
                   "sampled": res["sampled"], "verdict": convergence_verdict(res)}
+    state = packed["state"]
+    out: dict[str, Any] = {
+        "packing_density": state.packing_density, "converged": packed["converged"],
+        "verdict": packed["verdict"],
+        # of the powder as sampled (the 'grow' step enlarges a few loose particles)
+        "radius_relative_std": float(np.std(packed["sampled"]) / np.mean(packed["sampled"])),
+        "undefined": [],
+    }
+    if keep:
+        out["state"] = state
+    means = bool(want & _MEAN_OUTPUTS)
+    need_first = "gap_density" in want or (keep and bool(want & _FIRST_OUTPUTS))
+    if not (means or need_first or options["rdf"] or "overlap_pairs" in want
+            or (keep and want & {"centre", "box"})):
+        out["wall_time"] = time.perf_counter() - start
+        return out
     # the disturbance draws from a stream of its own, so it never shifts the packing's
     rng = generator(np.random.SeedSequence(0) if seed is None else seed.spawn(1)[0])
-    state = packed["state"]
+    stats, first = [], None
     with warnings.catch_warnings():
         # said once by the parent, for all the results (see _warn_overlaps, warn_undefined):
         # a warning in a process or dask worker would not reach the user
@@ -208,32 +248,33 @@ def microstructure_point(dist, relax, n_particles: int, settings: dict[str, Any]
         warnings.simplefilter("ignore", UndefinedStatisticWarning)
         paste = pm.disperse(state, options["solid_fraction"], rng,
                             direction=options["direction"])
-        stats = [ps.neighbour_statistics(paste, threshold=t, wall_margin=options["wall_margin"])
-                 for t in options["thresholds"]]
-        first = next((st for st, t in zip(stats, options["thresholds"])
-                      if t == options["pair_threshold"]), None) or \
-            ps.neighbour_statistics(paste, threshold=options["pair_threshold"],
-                                    wall_margin=options["wall_margin"])
+        if means:
+            stats = [ps.neighbour_statistics(paste, threshold=t,
+                                             wall_margin=options["wall_margin"])
+                     for t in options["thresholds"]]
+        if need_first:
+            first = next((st for st, t in zip(stats, options["thresholds"])
+                          if t == options["pair_threshold"]), None) or \
+                ps.neighbour_statistics(paste, threshold=options["pair_threshold"],
+                                        wall_margin=options["wall_margin"])
     pairs, walls, deepest = pm.paste_overlaps(paste)
     s_factor = pm.separation_factor(state.packing_density, options["solid_fraction"])
-    out: dict[str, Any] = {
-        "packing_density": state.packing_density, "converged": packed["converged"],
-        "verdict": packed["verdict"],
-        # of the powder as sampled (the 'grow' step enlarges a few loose particles)
-        "radius_relative_std": float(np.std(packed["sampled"]) / np.mean(packed["sampled"])),
-        "mean_neighbour_number": [s.mean_neighbours for s in stats],
-        "mean_gap": [s.mean_gap for s in stats],
+    out.update({
         "overlap_pairs": pairs,
         # the parent's warning: (pairs, walls, deepest, S, the message)
         "overlaps": (pairs, walls, deepest, s_factor,
                      pm.overlap_message(paste, pairs, walls, deepest, s_factor)
                      if pairs or walls else ""),
-    }
-    # One range for every paste, so that every seed's classes are the coordinate's: a paste
-    # has no overlaps; those it has anyway are counted apart (overlap_pairs).
-    out["gap_density"], out["gap_edges"] = ps.gap_distribution(
-        first, bins=options["gap_bins"], gap_range=(0.0, options["pair_threshold"]))
-    out["undefined"] = _undefined(paste, stats, first, options)
+    })
+    if means:
+        out["mean_neighbour_number"] = [s.mean_neighbours for s in stats]
+        out["mean_gap"] = [s.mean_gap for s in stats]
+    if "gap_density" in want:
+        # One range for every paste, so that every seed's classes are the coordinate's: a
+        # paste has no overlaps; those it has anyway are counted apart (overlap_pairs).
+        out["gap_density"], out["gap_edges"] = ps.gap_distribution(
+            first, bins=options["gap_bins"], gap_range=(0.0, options["pair_threshold"]))
+    out["undefined"] = _undefined(paste, stats, first, options, want)
     if options["rdf"]:
         try:
             out["rdf_r"], out["rdf"], _ = ps.radial_distribution(
@@ -242,28 +283,36 @@ def microstructure_point(dist, relax, n_particles: int, settings: dict[str, Any]
             raise SceneError(f"microstructure: {exc}") from exc
     if keep:
         out["paste"] = paste
-        out["stats"] = first
+        if first is not None:
+            out["stats"] = first
     out["wall_time"] = time.perf_counter() - start
     return out
 
 
-def _undefined(paste, stats, first, options) -> list[tuple[str, str]]:
-    """(statistics, why) of the statistics NaN in one microstructure, for the parent's
-    :func:`~solderpaste.studies.packing.warn_undefined`."""
+def _undefined(paste, stats, first, options, want) -> list[tuple[str, str]]:
+    """(statistics, why) of the wanted statistics NaN in one microstructure, for the parent's
+    :func:`~solderpaste.studies.packing.warn_undefined` (``stats``, ``first``: the neighbour
+    statistics computed, of the thresholds and of pair_threshold; [] and None if not)."""
     import numpy as np
 
     from solderpaste.packing import paste_statistics as ps
 
-    if paste.n_particles and not first.counted.any():
-        return [("mean_neighbour_number, mean_gap, gap_density",
-                 ps.no_counted_reason(paste, options["wall_margin"]))]
+    means = [n for n in ("mean_neighbour_number", "mean_gap") if n in want and stats]
+    density = "gap_density" in want
+    some = stats[0] if stats else first
+    if some is None:
+        return []
+    if paste.n_particles and not some.counted.any():  # the same particles at every threshold
+        names = means + (["gap_density"] if density else [])
+        return [(", ".join(names), ps.no_counted_reason(paste, options["wall_margin"]))] \
+            if names else []
     out = []
     empty = [t for t, st in zip(options["thresholds"], stats) if math.isnan(st.mean_gap)]
-    if empty:
+    if empty and "mean_gap" in want:
         out.append(("mean_gap", "no counted pair of neighbours is closer than "
                     f"neighbour_threshold = {', '.join(f'{t:g}' for t in empty)} mean radii; "
                     "use a larger neighbour_threshold"))
-    if not np.any(first.pair_gap[first.pair_counted] >= 0.0):
+    if density and not np.any(first.pair_gap[first.pair_counted] >= 0.0):
         out.append(("gap_density", "no counted pair of neighbours has a gap in [0, "
                     f"pair_threshold = {options['pair_threshold']:g}] mean radii; use a larger "
                     "pair_threshold"))
@@ -276,7 +325,7 @@ def _warn_overlaps(results) -> None:
     the parent process, as :func:`~solderpaste.studies.packing.warn_unconverged` is."""
     from solderpaste.packing.microstructure import PasteOverlapWarning
 
-    bad = [r["overlaps"] for r in results if r["overlaps"][4]]
+    bad = [r["overlaps"] for r in results if "overlaps" in r and r["overlaps"][4]]
     if not bad:
         return
     worst = max(bad, key=lambda o: o[2])
@@ -375,7 +424,12 @@ class MicrostructureStudy(Study):
     the gaps in ``[0, pair_threshold]`` for every paste (one set of classes) and
     ``overlap_pairs`` counts the overlaps. Statistics with nothing to average (no particle
     ``wall_margin`` radii from the walls) are NaN, said in one
-    :class:`~solderpaste.core.errors.UndefinedStatisticWarning`.
+    :class:`~solderpaste.core.errors.UndefinedStatisticWarning` (of the statistics asked).
+
+    Only what ``[outputs] variables`` need is computed (:func:`microstructure_point`): the
+    packing's own variables (``packing_density``, ``converged``, ``radius_relative_std``,
+    ``separation_factor``, ``radius``) need no dispersal, the rest only the statistics they
+    are made of; the variables asked for are those of a run of every output.
     """
 
     name = "microstructure"
@@ -444,7 +498,8 @@ class MicrostructureStudy(Study):
            "from every wall, normalised by the density of their core region"),
         _o("converged", "1", "whether the packing converged",
            "1 if the relaxation met its tolerance"),
-        _o("wall_time", "s", "wall-clock time of the packing and microstructure", ""),
+        _o("wall_time", "s", "wall-clock time of the packing and microstructure",
+           "the dispersal and statistics where the asked outputs need them"),
     )
     default_outputs = ("radius", "centre", "box", "neighbour_number", "pair_first",
                        "pair_second", "pair_gap", "mean_neighbour_number",
@@ -471,7 +526,9 @@ class MicrostructureStudy(Study):
                    "solid_fraction": p["solid_fraction"], "direction": p["direction"],
                    "thresholds": thresholds, "wall_margin": p["wall_margin"],
                    "gap_bins": p["gap_bins"], "rdf": scene.wants("rdf"),
-                   "rdf_max": p["rdf_max"], "rdf_bins": p["rdf_bins"]}
+                   "rdf_max": p["rdf_max"], "rdf_bins": p["rdf_bins"],
+                   # each microstructure computes only what these need (microstructure_point)
+                   "wanted": sorted(scene.outputs)}
         n_seeds = p["seeds"]
         archive_attrs: dict[str, Any] = {}
         if p["packing_archive"]:
@@ -518,35 +575,37 @@ class MicrostructureStudy(Study):
             data[name] = (dims, value, _attrs_of(self.output(name)))
 
         first = results[0]
-        paste, stats = first["paste"], first["stats"]
+        # the packing's state (the paste has its radii, boundary and number of particles);
+        # the paste and its statistics where the outputs needed them
+        state, paste, stats = first["state"], first.get("paste"), first.get("stats")
         for name, dims, value in (
-                ("radius", ("particle",), paste.radii),
-                ("centre", ("particle", "axis"), paste.centres),
-                ("box", ("axis",), paste.box),
-                ("neighbour_number", ("particle",), stats.neighbours),
-                ("particle_mean_gap", ("particle",), stats.particle_mean_gap),
-                ("counted", ("particle",), stats.counted.astype(np.int8)),
-                ("pair_first", ("pair",), stats.pair_i),
-                ("pair_second", ("pair",), stats.pair_j),
-                ("pair_gap", ("pair",), stats.pair_gap),
-                ("pair_relative_gap", ("pair",), stats.pair_relative_gap)):
+                ("radius", ("particle",), lambda: state.radii),
+                ("centre", ("particle", "axis"), lambda: paste.centres),
+                ("box", ("axis",), lambda: paste.box),
+                ("neighbour_number", ("particle",), lambda: stats.neighbours),
+                ("particle_mean_gap", ("particle",), lambda: stats.particle_mean_gap),
+                ("counted", ("particle",), lambda: stats.counted.astype(np.int8)),
+                ("pair_first", ("pair",), lambda: stats.pair_i),
+                ("pair_second", ("pair",), lambda: stats.pair_j),
+                ("pair_gap", ("pair",), lambda: stats.pair_gap),
+                ("pair_relative_gap", ("pair",), lambda: stats.pair_relative_gap)):
             if scene.wants(name):
-                put(name, dims, value)
+                put(name, dims, value())
         dims = ("distribution", "seed")
         rho = grid("packing_density")
-        for name, value in (("packing_density", rho), ("converged", conv.astype(np.int8)),
-                            ("radius_relative_std", grid("radius_relative_std")),
-                            ("overlap_pairs", grid("overlap_pairs").astype(np.int64)),
-                            ("wall_time", grid("wall_time"))):
+        for name, value in (("packing_density", lambda: rho),
+                            ("converged", lambda: conv.astype(np.int8)),
+                            ("radius_relative_std", lambda: grid("radius_relative_std")),
+                            ("overlap_pairs", lambda: grid("overlap_pairs").astype(np.int64)),
+                            ("wall_time", lambda: grid("wall_time"))):
             if scene.wants(name):
-                put(name, dims, value)
+                put(name, dims, value())
         if scene.wants("separation_factor"):
             put("separation_factor", dims,
                 np.vectorize(lambda r: separation_factor(r, p["solid_fraction"]))(rho))
         for name in ("mean_neighbour_number", "mean_gap"):
             if scene.wants(name):
                 put(name, (*dims, "neighbour_threshold"), grid(name))
-        edges = first["gap_edges"]
         if scene.wants("gap_density"):
             put("gap_density", (*dims, "gap"), grid("gap_density"))
         if scene.wants("rdf"):
@@ -559,7 +618,7 @@ class MicrostructureStudy(Study):
         }
         used = {d for v in data.values() for d in v[0]}
         if "particle" in used:
-            coords["particle"] = ("particle", np.arange(paste.n_particles),
+            coords["particle"] = ("particle", np.arange(state.n_particles),
                                   {"units": "1", "long_name": "particle index"})
         if "axis" in used:
             coords["axis"] = ("axis", list(AXES), {"long_name": "axis"})
@@ -567,6 +626,7 @@ class MicrostructureStudy(Study):
             coords["pair"] = ("pair", np.arange(stats.pair_i.size),
                               {"units": "1", "long_name": "neighbour pair index"})
         if "gap" in used:
+            edges = first["gap_edges"]
             coords["gap"] = ("gap", 0.5 * (edges[1:] + edges[:-1]),
                              {"units": "1", "long_name": "gap between neighbours in mean "
                                                          "radii (class centre)"})
@@ -576,8 +636,8 @@ class MicrostructureStudy(Study):
         ds = xr.Dataset(data, coords=coords)
         ds.attrs.update({
             "solid_fraction": float(p["solid_fraction"]), "direction": p["direction"],
-            "boundary": paste.boundary, "n_particles": int(paste.n_particles),
-            "mean_radius": float(paste.mean_radius),
+            "boundary": state.boundary, "n_particles": int(state.n_particles),
+            "mean_radius": float(state.mean_radius),
             "dry_packing_density": float(rho[0, 0]),
             "total_wall_time": time.perf_counter() - start,
             "unconverged": p["unconverged"],
@@ -605,8 +665,10 @@ def _density_point(dist, relax, n_particles, settings, *, seed=None) -> dict[str
 
 
 def _pack_powders(scene, powders, relax, settings, n_particles, n_seeds, *, executor, progress,
-                  extra=()):
-    """Packings of every powder (and of ``extra`` powders) over the seeds."""
+                  extra=(), needed=None):
+    """Packings of every powder (and of ``extra`` powders) over the seeds; with ``needed``
+    (a flag per powder) only those of the needed powders, the others NaN (``converged``
+    0, ``verdicts`` None), each packing with the seed it has when every powder is packed."""
     import numpy as np
 
     check_packing_size([n_particles])
@@ -614,9 +676,14 @@ def _pack_powders(scene, powders, relax, settings, n_particles, n_seeds, *, exec
     tasks = [(dist, relax, n_particles, settings) for _, dist in every for _ in range(n_seeds)]
     # the task carries its seed index: equal (powder, seed index) tasks are one packing
     indexed = [(t, i % n_seeds) for i, t in enumerate(tasks)]
+    flags = None if needed is None else np.repeat(np.asarray(needed, bool), n_seeds)
     results = _unique_map(_indexed_density, [(t, k) for t, k in indexed], executor=executor,
-                          seed=scene.seed, progress=progress, description="packings")
+                          seed=scene.seed, progress=progress, description="packings",
+                          needed=flags)
     shape = (len(every), n_seeds)
+    skipped = {"packing_density": math.nan, "converged": 0.0, "wall_time": math.nan,
+               "radius_relative_std": math.nan, "verdict": None}
+    results = [skipped if r is None else r for r in results]
     out = {k: np.array([r[k] for r in results], dtype=float).reshape(shape)
            for k in ("packing_density", "converged", "wall_time", "radius_relative_std")}
     out["verdicts"] = [r["verdict"] for r in results]
@@ -628,9 +695,10 @@ def _indexed_microstructure(task, seed_index, *, seed=None):
     return microstructure_point(*task, seed=seed)
 
 
-def _indexed_density(task, seed_index, *, seed=None):
-    """A packing task with its seed index (so that equal tasks are equal points)."""
-    return _density_point(*task, seed=seed)
+def _indexed_density(task, seed_index, needed=True, *, seed=None):
+    """A packing task with its seed index (so that equal tasks are equal points); None for
+    one not ``needed``."""
+    return _density_point(*task, seed=seed) if needed else None
 
 
 def _viscosity_of(model_choice, phi, rho_mean, rho_se):
@@ -676,7 +744,8 @@ class PowderViscosity(Study):
     :math:`\\rho/1.145` for Sengun's fluidity limit), and gives
     :math:`\\eta_r(\\phi)` with the error propagated from the standard error of :math:`\\rho`;
     ``viscosity_ratio`` compares the powders at ``compare_phi`` (Table 6.1), its error the
-    relative errors added in quadrature.
+    relative errors added in quadrature. The curves and the ratio table are computed only
+    where one of their outputs is asked.
     """
 
     name = "powder-viscosity"
@@ -738,35 +807,42 @@ class PowderViscosity(Study):
         phi = np.asarray(scene.values("phi"), float)
         cmp_phi = np.asarray(p["compare_phi"], float)
         models = scene.models["viscosity"]
+        # the curves and the ratio table only where their outputs are asked
+        curves = any(scene.wants(v) for v in ("max_solid_fraction", "relative_viscosity",
+                                               "relative_viscosity_error"))
+        table = scene.wants("viscosity_ratio") or scene.wants("viscosity_ratio_error")
         eta, err, lim, r_eta, r_err = [], [], [], [], []
         for choice in models:
-            e, s, m = _viscosity_of(choice, phi, rho_mean, rho_se)
-            ce, cs, _ = _viscosity_of(choice, cmp_phi, rho_mean, rho_se)
-            eta.append(e), err.append(s), lim.append(m)
-            r_eta.append(ce[:, None, :] / ce[None, :, :])
-            with np.errstate(invalid="ignore", divide="ignore"):
-                rel = cs / ce
-            r_err.append(r_eta[-1] * np.sqrt(rel[:, None, :] ** 2 + rel[None, :, :] ** 2))
+            if curves:
+                e, s, m = _viscosity_of(choice, phi, rho_mean, rho_se)
+                eta.append(e), err.append(s), lim.append(m)
+            if table:
+                ce, cs, _ = _viscosity_of(choice, cmp_phi, rho_mean, rho_se)
+                r_eta.append(ce[:, None, :] / ce[None, :, :])
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    rel = cs / ce
+                r_err.append(r_eta[-1] * np.sqrt(rel[:, None, :] ** 2 + rel[None, :, :] ** 2))
         data: dict[str, Any] = {}
 
         def put(name, dims, value):
             if scene.wants(name):
-                data[name] = (dims, value, _attrs_of(self.output(name)))
+                data[name] = (dims, value(), _attrs_of(self.output(name)))
 
         pd = ("distribution", "seed")
-        put("packing_density", pd, packs["packing_density"])
-        put("converged", pd, conv.astype(np.int8))
-        put("wall_time", pd, packs["wall_time"])
-        put("radius_relative_std", ("distribution",), packs["radius_relative_std"].mean(axis=1))
-        put("mean_packing_density", ("distribution",), rho_mean)
-        put("packing_density_standard_error", ("distribution",), rho_se)
-        put("max_solid_fraction", ("model", "distribution"), np.array(lim))
-        put("relative_viscosity", ("model", "distribution", "phi"), np.array(eta))
-        put("relative_viscosity_error", ("model", "distribution", "phi"), np.array(err))
+        put("packing_density", pd, lambda: packs["packing_density"])
+        put("converged", pd, lambda: conv.astype(np.int8))
+        put("wall_time", pd, lambda: packs["wall_time"])
+        put("radius_relative_std", ("distribution",),
+            lambda: packs["radius_relative_std"].mean(axis=1))
+        put("mean_packing_density", ("distribution",), lambda: rho_mean)
+        put("packing_density_standard_error", ("distribution",), lambda: rho_se)
+        put("max_solid_fraction", ("model", "distribution"), lambda: np.array(lim))
+        put("relative_viscosity", ("model", "distribution", "phi"), lambda: np.array(eta))
+        put("relative_viscosity_error", ("model", "distribution", "phi"), lambda: np.array(err))
         put("viscosity_ratio", ("model", "numerator", "denominator", "compare_phi"),
-            np.array(r_eta))
+            lambda: np.array(r_eta))
         put("viscosity_ratio_error", ("model", "numerator", "denominator", "compare_phi"),
-            np.array(r_err))
+            lambda: np.array(r_err))
         coords: dict[str, Any] = {
             "distribution": ("distribution", labels, {"long_name": "powder"}),
             "seed": ("seed", np.arange(n_seeds), {"units": "1", "long_name": "seed index"}),
@@ -811,6 +887,12 @@ class PowderDesign(Study):
     tail beyond the window is left out. ``design_noise`` is the standard error of the best
     point's viscosity; ``indistinguishable`` marks the points within twice it (the packing
     noise hides their difference).
+
+    Only what ``[outputs] variables`` need is computed: the powders' packings for their
+    packing density and viscosity, the optimiser's (and the attributes ``best_*`` and
+    ``design_noise``) for the ``design_*`` outputs but ``design_fraction_outside`` and for
+    ``indistinguishable``, the size statistics for their own outputs; each packing has the
+    seed it has in a run of every output, so the variables asked for are that run's.
     """
 
     name = "powder-design"
@@ -856,7 +938,8 @@ class PowderDesign(Study):
         _o("indistinguishable", "1", "whether the mixture is within the packing noise of the "
            "best", "1 if its viscosity is within twice the best's error of the best"),
         _o("design_converged", "1", "fraction of the mixture's packings that converged", ""),
-        _o("wall_time", "s", "wall-clock time of the packings", "summed over the packings"),
+        _o("wall_time", "s", "wall-clock time of the packings", "summed over the packings "
+           "the asked outputs need"),
     )
     default_outputs = tuple(o.name for o in outputs)
     plots = {
@@ -891,32 +974,56 @@ class PowderDesign(Study):
                 for r in ratios for f in fractions]
         fits = np.array([r * d_small * (1.0 + k * c) <= hi for r in ratios for f in fractions])
         design = [g for g, ok in zip(grid, fits) if ok]
-        packs = _pack_powders(scene, powders, relax, settings, p["n_particles"], n_seeds,
-                              executor=executor, progress=progress, extra=design)
-        conv = packs["converged"].astype(bool)
-        every = labels + [lab for lab, _ in design]
-        use = _check_unconverged(conv[:len(powders)], labels, p["unconverged"], "powder-design",
-                                 packs["verdicts"][:conv[:len(powders)].size])
-        # a design point none of whose packings converged is left out (NaN), not raised
-        use_all = np.vstack([use, conv[len(powders):] if p["unconverged"] != "include"
-                             else np.ones_like(conv[len(powders):])])
-        rho_mean, rho_se = _seed_stats(packs["packing_density"], use_all)
-        phi = np.array([float(p["target_phi"])])
-        eta, err, _ = _viscosity_of(scene.models["viscosity"][0], phi, rho_mean, rho_se)
-        eta, err = eta[:, 0], err[:, 0]
+        m = len(powders)
+        # the powders' packings, the optimiser's and the size statistics only where their
+        # outputs are asked (the best mixture's attributes with the optimiser's)
+        wants = scene.wants
+        powder_stats = any(wants(v) for v in ("mean_packing_density", "relative_viscosity",
+                                              "packing_density_standard_error",
+                                              "relative_viscosity_error"))
+        design_stats = any(wants(v) for v in ("design_packing_density", "design_viscosity",
+                                              "design_viscosity_error", "design_converged",
+                                              "indistinguishable"))
+        rows = np.array([powder_stats] * m + [design_stats] * len(design), dtype=bool)
+        rho_mean, rho_se, eta, err = (np.full(rows.size, np.nan) for _ in range(4))
+        conv = np.zeros((rows.size, n_seeds), bool)
+        wall_time = 0.0
+        if rows.any():
+            packs = _pack_powders(scene, powders, relax, settings, p["n_particles"], n_seeds,
+                                  executor=executor, progress=progress, extra=design,
+                                  needed=rows)
+            conv = packs["converged"].astype(bool)
+            wall_time = float(np.nansum(packs["wall_time"]))
+            use_all = np.ones_like(conv)
+            if powder_stats:
+                use_all[:m] = _check_unconverged(conv[:m], labels, p["unconverged"],
+                                                 "powder-design", packs["verdicts"][:m * n_seeds])
+            # a design point none of whose packings converged is left out (NaN), not raised
+            if p["unconverged"] != "include":
+                use_all[m:] = conv[m:]
+            rho_mean[rows], rho_se[rows] = _seed_stats(packs["packing_density"][rows],
+                                                       use_all[rows])
+            phi = np.array([float(p["target_phi"])])
+            e, s, _ = _viscosity_of(scene.models["viscosity"][0], phi, rho_mean[rows],
+                                    rho_se[rows])
+            eta[rows], err[rows] = e[:, 0], s[:, 0]
         reg = get_registry()
-        outside = []
-        for _, (name, params) in list(powders) + list(design):
+
+        def fraction_outside(name, params):
             d = reg.load("distribution", name, **params)
-            outside.append(1.0 - d.fraction_within(lo, hi, size="diameter"))
-        outside = np.asarray(outside)
+            return 1.0 - d.fraction_within(lo, hi, size="diameter")
+
+        outside = np.full(rows.size, np.nan)
+        for i, (_, dist) in enumerate(list(powders) + list(design)):
+            if wants("fraction_outside" if i < m else "design_fraction_outside"):
+                outside[i] = fraction_outside(*dist)
         diam = np.linspace(0.0, 1.5 * hi, p["size_points"])
         sizes = np.array([0.5 * np.asarray(reg.load("distribution", n, **pr).pdf(0.5 * diam),
-                                           float) for _, (n, pr) in powders])
+                                           float) for _, (n, pr) in powders]) \
+            if wants("size_density") else None
         shape = (len(ratios), len(fractions))
         full = {key: np.full(shape, np.nan) for key in
                 ("rho", "eta", "err", "outside", "conv")}
-        m = len(powders)
         j = 0
         for q, ok in enumerate(fits):
             if ok:
@@ -957,7 +1064,7 @@ class PowderDesign(Study):
         put("design_fraction_outside", gd, full["outside"])
         put("design_converged", gd, full["conv"])
         put("indistinguishable", gd, indist)
-        put("wall_time", (), float(np.sum(packs["wall_time"])))
+        put("wall_time", (), wall_time)
         coords = {
             "distribution": ("distribution", labels, {"long_name": "powder"}),
             "diameter": ("diameter", diam, {"units": "m", "long_name": "particle diameter"}),

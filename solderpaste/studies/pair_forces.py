@@ -25,6 +25,12 @@ Every force statistic is over the particle pairs whose two forces the model defi
 rest) and y = W (moving at ``shear_rate W``; :mod:`solderpaste.hydrodynamics.pair_forces`
 says why the other walls have none) are kept apart: in the per-pair variables (``second`` < 0)
 and in the ``wall_*`` variables, never in the particle-pair statistics.
+
+A paste computes only what ``[outputs] variables`` need (:func:`paste_point`): the packing's
+own variables (``packing_density``, ``radius_relative_std``, ``mean_radius``) need no
+dispersal, ``solid_fraction_achieved`` no neighbour pairs, the gaps, the declared ranges, the
+floor and the velocities no force evaluation; the variables asked for are those of a run of
+every output, and the warnings are those of the stages done.
 """
 
 from __future__ import annotations
@@ -65,11 +71,71 @@ _PER_PAIR = ("gap", "scaled_gap", "normal_velocity", "tangential_speed", "force_
              "force_across", "radius_first", "radius_second", "below_floor")
 
 
+#: What each stage of a paste computes, by the outputs that need it; a stage needs the ones
+#: before it (forces -> neighbour pairs -> dispersal -> packing), so a scene that asks for the
+#: packing only is spared the rest (the pair forces with the exact series above all).
+_FORCE_OUTPUTS = frozenset({
+    "mean_force_along", "mean_force_across", "relative_force_along", "relative_force_across",
+    "nan_force_count", "mean_wall_force_across", "wall_nan_force_count",
+    "class_mean_force_along", "class_mean_force_across", "class_force_along_quantile",
+    "class_force_across_quantile", "force_along", "force_across"})
+#: Of the pairs and the models, without the forces: the declared ranges, the floor and the
+#: affine-shear velocities.
+_MODEL_OUTPUTS = frozenset({"within_declared_range_fraction",
+                            "wall_within_declared_range_fraction", "below_floor_count",
+                            "below_floor"})
+_VELOCITY_OUTPUTS = frozenset({"normal_velocity", "tangential_speed"})
+_PAIR_OUTPUTS = frozenset({"pair_count", "pairs_per_particle", "mean_gap", "mean_scaled_gap",
+                           "wall_pair_count", "class_pair_ends", "class_mean_gap",
+                           "class_gap_quantile", "gap", "scaled_gap", "radius_first",
+                           "radius_second"}) | _MODEL_OUTPUTS | _VELOCITY_OUTPUTS | _FORCE_OUTPUTS
+_PASTE_OUTPUTS = frozenset({"solid_fraction_achieved"}) | _PAIR_OUTPUTS
+
+
+def _size_ratio(p, particle, model):
+    """The size ratio ``lam`` the model is given for each pair, as
+    :func:`~solderpaste.hydrodynamics.pair_forces.pair_forces` turns the pairs round
+    (``a2/a1``, or ``a1/a2`` where only that is in the model's range; ``inf`` for a wall),
+    for the declared ranges when the forces are not evaluated."""
+    import numpy as np
+
+    lam = p.radius_2 / p.radius_1
+    a1, a2 = p.radius_1[particle], p.radius_2[particle]
+    turn = ~model._valid_size_ratio(a2 / a1) & model._valid_size_ratio(a1 / a2)
+    lam[particle] = np.where(turn, a1, a2) / np.where(turn, a2, a1)
+    return lam
+
+
+def _velocities(paste, p, wall, rate):
+    """The affine-shear velocities of the pairs (normal, tangential) as
+    :func:`~solderpaste.hydrodynamics.pair_forces.pair_forces` computes them (a wall pair's
+    particle relative to its plate), for when the forces are not evaluated."""
+    import numpy as np
+
+    from solderpaste.hydrodynamics import pair_forces as pf
+
+    if not p.n_pairs:
+        return np.zeros(0), np.zeros((0, 3))
+    normal, tangential = pf.relative_velocity(p.separation, rate)
+    if wall.any():
+        u = pf._wall_velocity(paste, p, wall, rate, "pair_forces")
+        n = p.separation[wall] / np.linalg.norm(p.separation[wall], axis=1)[:, None]
+        normal[wall] = np.einsum("ij,ij->i", u, n)
+        tangential[wall] = u - normal[wall][:, None] * n
+    return normal, tangential
+
+
 def paste_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, Any]],
                 resistance: tuple[str, dict[str, Any]], n_particles: int,
-                settings: dict[str, Any], keep_pairs: bool, *, seed=None) -> dict[str, Any]:
+                settings: dict[str, Any], keep_pairs: bool,
+                wanted: tuple[str, ...] | None = None, *, seed=None) -> dict[str, Any]:
     """One paste: pack, disperse to the solid fraction, find the pairs, their forces and the
-    statistics. Module level (picklable); loads its models by name in the worker."""
+    statistics. Module level (picklable); loads its models by name in the worker.
+
+    Only the stages the ``wanted`` outputs need are done (None: every output): no dispersal
+    for the packing's outputs alone, no neighbour pairs without a pair output, no force
+    evaluation without a force output. The result holds the wanted outputs (and what the
+    study's warnings of the stages done need); ``keep_pairs``: the per-pair arrays wanted."""
     import numpy as np
 
     from solderpaste.core.random import generator
@@ -80,83 +146,129 @@ def paste_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, An
     from solderpaste.studies.packing import convergence_verdict, pack_point
 
     start = time.perf_counter()
+    want = set(_SCALARS + _WALL_SCALARS + _PER_CLASS + _PER_PAIR) if wanted is None \
+        else set(wanted)
     seed = seed if seed is not None else np.random.SeedSequence(0)
     pack_seed, paste_seed = seed.spawn(2)
     packed = pack_point(dist, relax, n_particles, settings, (), seed=pack_seed)
     packing = packed["state"]
-    paste = disperse(packing, settings["solid_fraction"], generator(paste_seed),
-                     direction=settings["direction"])
-    model = get_registry().load("resistance", resistance[0], **resistance[1])
-    wall_model = get_registry().load("resistance", _WALL_MODEL)
-    with warnings.catch_warnings():
-        # Counted below and said once by the study (run): the pairs beyond the declared
-        # ranges, below the floor and without a force; a worker's warning would be lost.
-        warnings.simplefilter("ignore", LubricationRangeWarning)
-        warnings.simplefilter("ignore", pf.GapBelowFloorWarning)
-        warnings.simplefilter("ignore", pf.UndefinedForceWarning)
-        out = pf.pair_forces(paste, model, shear_rate=settings["shear_rate"],
-                             viscosity=settings["viscosity"], max_gap=settings["max_gap"],
-                             walls=settings["walls"], wall_model=wall_model)
-    p = out.pairs
-    r = paste.radii
+    # the dispersal keeps the packing's radii
+    r = packing.radii
     mean_r = float(r.mean())
-    xi = p.scaled_gap
-    particle, wall = ~p.is_wall, p.is_wall
-    # One set of pairs for every force statistic: those whose two forces are defined.
-    defined = out.defined
-    fa = np.where(defined, np.abs(out.force_along), np.nan)
-    fc = np.where(defined, out.force_across, np.nan)
-    ok = np.zeros(p.n_pairs, bool)
-    for mask, m in ((particle, model), (wall, wall_model)):
-        if mask.any():  # in range for both forces, at the size ratio the model was given
-            ok[mask] = (m.in_declared_range(xi[mask], out.size_ratio[mask], which="squeeze")
-                        & m.in_declared_range(xi[mask], out.size_ratio[mask], which="shear"))
-    used = particle & defined
-    scale = 6.0 * math.pi * settings["viscosity"] * settings["shear_rate"] * mean_r ** 2
     res: dict[str, Any] = {
-        "pair_count": int(particle.sum()),
-        "pairs_per_particle": 2.0 * float(particle.sum()) / paste.n_particles,
-        "mean_force_along": float(fa[used].mean()) if used.any() else math.nan,
-        "mean_force_across": float(fc[used].mean()) if used.any() else math.nan,
-        "mean_gap": float(p.gap[particle].mean()) if particle.any() else math.nan,
-        "mean_scaled_gap": float(xi[particle].mean()) if particle.any() else math.nan,
-        "below_floor_count": int(out.below_floor.sum()),
-        "nan_force_count": int((particle & ~defined).sum()),
-        "within_declared_range_fraction": float(ok[particle].mean()) if particle.any()
-        else math.nan,
-        "wall_pair_count": int(wall.sum()),
-        "mean_wall_force_across": float(fc[wall & defined].mean()) if (wall & defined).any()
-        else math.nan,
-        "wall_nan_force_count": int((wall & ~defined).sum()),
-        "wall_within_declared_range_fraction": float(ok[wall].mean()) if wall.any()
-        else math.nan,
-        # for the study's warnings (not in the Dataset)
-        "beyond_range": (int((particle & ~ok).sum()), int((wall & ~ok).sum())),
         "packing_density": packing.packing_density,
-        "solid_fraction_achieved": paste.packing_density,
         "radius_relative_std": float(np.std(r) / mean_r),
         "mean_radius": mean_r,
         "verdict": convergence_verdict(packed),
     }
-    res["relative_force_along"] = res["mean_force_along"] / scale
-    res["relative_force_across"] = res["mean_force_across"] / scale
+    if not want & _PASTE_OUTPUTS:
+        res["wall_time"] = time.perf_counter() - start
+        return res
+    paste = disperse(packing, settings["solid_fraction"], generator(paste_seed),
+                     direction=settings["direction"])
+    res["solid_fraction_achieved"] = paste.packing_density
+    if not want & _PAIR_OUTPUTS:
+        res["wall_time"] = time.perf_counter() - start
+        return res
+    model = get_registry().load("resistance", resistance[0], **resistance[1])
+    wall_model = get_registry().load("resistance", _WALL_MODEL)
+    forces = bool(want & _FORCE_OUTPUTS)
+    if forces:
+        with warnings.catch_warnings():
+            # Counted below and said once by the study (run): the pairs beyond the declared
+            # ranges, below the floor and without a force; a worker's warning would be lost.
+            warnings.simplefilter("ignore", LubricationRangeWarning)
+            warnings.simplefilter("ignore", pf.GapBelowFloorWarning)
+            warnings.simplefilter("ignore", pf.UndefinedForceWarning)
+            out = pf.pair_forces(paste, model, shear_rate=settings["shear_rate"],
+                                 viscosity=settings["viscosity"], max_gap=settings["max_gap"],
+                                 walls=settings["walls"], wall_model=wall_model)
+        p = out.pairs
+    else:
+        p = pf.neighbour_pairs(paste, max_gap=settings["max_gap"], walls=settings["walls"])
+        if np.any(p.gap <= 0):
+            # the refusal of pair_forces, said before it evaluates anything: a paste whose
+            # particles touch has no lubrication film, whichever of its outputs is asked
+            pf.pair_forces(paste, model, shear_rate=settings["shear_rate"],
+                           viscosity=settings["viscosity"], pairs=p)
+    xi = p.scaled_gap
+    particle, wall = ~p.is_wall, p.is_wall
+    res.update({
+        "pair_count": int(particle.sum()),
+        "pairs_per_particle": 2.0 * float(particle.sum()) / paste.n_particles,
+        "mean_gap": float(p.gap[particle].mean()) if particle.any() else math.nan,
+        "mean_scaled_gap": float(xi[particle].mean()) if particle.any() else math.nan,
+        "wall_pair_count": int(wall.sum()),
+    })
+    if forces or want & _MODEL_OUTPUTS:
+        if forces:
+            lam, below = out.size_ratio, out.below_floor
+        else:
+            lam = _size_ratio(p, particle, model)
+            below = np.zeros(p.n_pairs, bool)
+            for mask, m in ((particle, model), (wall, wall_model)):
+                if mask.any():
+                    below[mask] = xi[mask] < m.params.get("min_gap", 0.0)
+        ok = np.zeros(p.n_pairs, bool)
+        for mask, m in ((particle, model), (wall, wall_model)):
+            if mask.any():  # in range for both forces, at the size ratio the model was given
+                ok[mask] = (m.in_declared_range(xi[mask], lam[mask], which="squeeze")
+                            & m.in_declared_range(xi[mask], lam[mask], which="shear"))
+        res.update({
+            "below_floor_count": int(below.sum()),
+            "within_declared_range_fraction": float(ok[particle].mean()) if particle.any()
+            else math.nan,
+            "wall_within_declared_range_fraction": float(ok[wall].mean()) if wall.any()
+            else math.nan,
+        })
     edges = np.asarray(settings["size_class_edges"]) * mean_r
     q = settings["quantiles"]
-    for name, values in (("force_along", fa), ("force_across", fc), ("gap", p.gap)):
+    classes = [("gap", p.gap)] if want & {"class_pair_ends", "class_mean_gap",
+                                          "class_gap_quantile"} else []
+    if forces:
+        # One set of pairs for every force statistic: those whose two forces are defined.
+        defined = out.defined
+        fa = np.where(defined, np.abs(out.force_along), np.nan)
+        fc = np.where(defined, out.force_across, np.nan)
+        used = particle & defined
+        scale = 6.0 * math.pi * settings["viscosity"] * settings["shear_rate"] * mean_r ** 2
+        res.update({
+            "mean_force_along": float(fa[used].mean()) if used.any() else math.nan,
+            "mean_force_across": float(fc[used].mean()) if used.any() else math.nan,
+            "nan_force_count": int((particle & ~defined).sum()),
+            "mean_wall_force_across": float(fc[wall & defined].mean())
+            if (wall & defined).any() else math.nan,
+            "wall_nan_force_count": int((wall & ~defined).sum()),
+            # for the study's warnings (not in the Dataset): of the forces evaluated
+            "beyond_range": (int((particle & ~ok).sum()), int((wall & ~ok).sum())),
+        })
+        res["relative_force_along"] = res["mean_force_along"] / scale
+        res["relative_force_across"] = res["mean_force_across"] / scale
+        classes = [(name, values) for name, values in (("force_along", fa),
+                                                       ("force_across", fc))
+                   if want & {f"class_mean_{name}", f"class_{name}_quantile"}] + classes
+    for name, values in classes:
         count, mean, quant = pf.size_class_statistics(
             values[particle], p.radius_1[particle], p.radius_2[particle], p.second[particle],
             edges, q)
         res[f"class_mean_{name}"] = mean
         res[f"class_{name}_quantile"] = quant
-        res["class_pair_ends"] = count
+        if name == "gap":  # every pair end has a gap
+            res["class_pair_ends"] = count
     if keep_pairs:
-        res["pairs"] = {
-            "first": p.first, "second": p.second, "gap": p.gap, "scaled_gap": xi,
-            "normal_velocity": out.normal_velocity, "tangential_speed": out.tangential_speed,
-            "force_along": out.force_along, "force_across": out.force_across,
-            "radius_first": p.radius_1, "radius_second": p.radius_2,
-            "below_floor": out.below_floor.astype(np.int8),
-        }
+        pairs = {"first": p.first, "second": p.second, "gap": p.gap, "scaled_gap": xi,
+                 "radius_first": p.radius_1, "radius_second": p.radius_2}
+        if "below_floor" in want:
+            pairs["below_floor"] = below.astype(np.int8)
+        if forces:
+            pairs.update({"normal_velocity": out.normal_velocity,
+                          "tangential_speed": out.tangential_speed,
+                          "force_along": out.force_along, "force_across": out.force_across})
+        elif want & _VELOCITY_OUTPUTS:
+            normal, tangential = _velocities(paste, p, wall, settings["shear_rate"])
+            pairs["normal_velocity"] = normal
+            pairs["tangential_speed"] = np.sqrt(np.einsum("ij,ij->i", tangential, tangential))
+        res["pairs"] = pairs
     res["wall_time"] = time.perf_counter() - start
     return res
 
@@ -168,6 +280,8 @@ def _warn_pairs(study: str, results: list[dict[str, Any]], settings: dict[str, A
     from solderpaste.core.resistance import LubricationRangeWarning
     from solderpaste.hydrodynamics.pair_forces import UndefinedForceWarning
 
+    if "beyond_range" not in results[0]:  # no force was evaluated (none was asked for)
+        return
     n = len(results)
     pairs = sum(r["pair_count"] for r in results)
     wall_pairs = sum(r["wall_pair_count"] for r in results) if walls else 0
@@ -342,8 +456,8 @@ class PairForcesStudy(Study):
         _o("radius_second", "m", "radius of the second particle of the pair",
            "inf for a wall"),
         _o("below_floor", "1", "whether the pair is closer than the model's min_gap", ""),
-        _o("wall_time", "s", "wall-clock time of the paste", "packing, dispersal, pairs, "
-           "forces and statistics"),
+        _o("wall_time", "s", "wall-clock time of the paste", "packing, and the dispersal, "
+           "pairs, forces and statistics where the asked outputs need them"),
     )
     default_outputs = tuple(o.name for o in outputs)
     plots = {
@@ -377,8 +491,10 @@ class PairForcesStudy(Study):
         n_seeds, keep = p["seeds"], p["pair_seed"]
         if keep >= n_seeds:
             raise SceneError(f"pair_seed = {keep} must be below seeds = {n_seeds} (or -1).")
+        # each paste computes only what the outputs need (paste_point)
+        wanted = tuple(scene.outputs)
         tasks = [((c.name, dict(c.params)), relax, resistance, p["n_particles"], settings,
-                  k == keep and any(scene.wants(v) for v in _PER_PAIR))
+                  k == keep and any(scene.wants(v) for v in _PER_PAIR), wanted)
                  for c in choices for k in range(n_seeds)]
         results = map_points(paste_point, tasks, executor=executor, seed=scene.seed,
                              progress=progress, description="pastes")
