@@ -25,6 +25,10 @@ kernel                 what                                                     
 ``_volume_weighted``   the volume-weighted view; default a generic reweighting     no
 =====================  ==========================================================  =========
 
+The kernels are never given NaN; a NaN they return (a density, a probability, a quantile)
+is refused with a :class:`~solderpaste.core.errors.PluginError` naming the distribution and
+the kernel (a bisection comparing with NaN would end at a bound of the support).
+
 A distribution with point masses (``equal``, ``bimodal``) has a density that is a sum of Dirac
 deltas: :meth:`SizeDistribution.pdf` is ``inf`` on an atom and 0 elsewhere, and
 :meth:`SizeDistribution.atoms` gives the atoms and their probabilities.
@@ -51,7 +55,7 @@ import numbers
 import sys
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from solderpaste.core.errors import ParameterError
+from solderpaste.core.errors import ParameterError, PluginError
 from solderpaste.core.model import Model
 from solderpaste.core.parameters import as_integer, broadcast_together, real_array
 
@@ -140,15 +144,25 @@ class SizeDistribution(Model):
     # -- kernels a distribution implements ---------------------------------------------------
     def _support(self) -> tuple[float, float]:
         """``(low, high)`` [m] with ``0 <= low <= high <= inf``."""
-        raise NotImplementedError
+        raise NotImplementedError(self._missing_kernel(
+            "_support(self)", "return (low, high), the smallest and largest radius [m], "
+            "0 <= low <= high <= inf"))
 
     def _pdf(self, r):
         """Density [1/m] on a float array with ``low <= r <= high``."""
-        raise NotImplementedError
+        raise NotImplementedError(self._missing_kernel(
+            "_pdf(self, r)", "return the density [1/m] as a float array of r's shape, for "
+            "radii r [m] given as a float array inside the support (inf on an atom)"))
 
     def _cdf(self, r):
         """``P(R <= r)`` on a float array with ``low <= r < high``."""
-        raise NotImplementedError
+        raise NotImplementedError(self._missing_kernel(
+            "_cdf(self, r)", "return P(R <= r) [1] as a float array of r's shape, for radii "
+            "r [m] given as a float array with low <= r < high"))
+
+    def _missing_kernel(self, signature: str, what: str) -> str:
+        return (f"{self._kernel_owner()} does not implement {signature}, which every "
+                f"SizeDistribution must: {what}.")
 
     # -- kernels with safe defaults ----------------------------------------------------------
     def _sf(self, r):
@@ -228,7 +242,8 @@ class SizeDistribution(Model):
         positive but underflows overrides."""
         import numpy as np
 
-        return float(self._pdf(np.asarray([0.0]))[0]) > 0.0
+        at_zero = np.asarray([0.0])
+        return float(self._checked(self._pdf(at_zero), "_pdf", "r", at_zero)[0]) > 0.0
 
     def _quadrature_edges(self) -> list[float]:
         cache = self._moment_cache()
@@ -253,6 +268,8 @@ class SizeDistribution(Model):
 
         def f(s: float) -> float:
             d = float(self._pdf(np.asarray([s]))[0])
+            if d != d:  # a NaN density would make every moment NaN, silently
+                self._checked(np.asarray([d]), "_pdf", "r", np.asarray([s]))
             with np.errstate(over="ignore"):
                 # numpy's power overflows to inf where Python's raises OverflowError
                 return 0.0 if d == 0.0 else float(np.float64(s) ** k) * d
@@ -268,7 +285,10 @@ class SizeDistribution(Model):
         def f(u: float) -> float:
             with np.errstate(over="ignore", under="ignore"):
                 s = np.float64(p * u) ** (1.0 / p)
-            return float(self._pdf(np.asarray([s]))[0])
+            d = float(self._pdf(np.asarray([s]))[0])
+            if d != d:
+                self._checked(np.asarray([d]), "_pdf", "r", np.asarray([s]))
+            return d
 
         return f
 
@@ -459,6 +479,8 @@ class SizeDistribution(Model):
             raise ParameterError(too_many + "; draw fewer.") from None
         if not np.all(out > 0.0) or not np.all(np.isfinite(out)):
             bad = out[~((out > 0.0) & np.isfinite(out))][0]
+            if np.isnan(bad):
+                self._checked(out, "_sample", "n", np.full(out.shape, n))
             raise ParameterError(f"sample of {self._owner()}: drew the radius {bad!r}; radii "
                                  "must be finite and > 0 (is the distribution's support "
                                  "bounded away from 0?).")
@@ -613,7 +635,7 @@ class SizeDistribution(Model):
         # r = inf is never inside: the density there is 0 even for an unbounded support.
         inside = (r >= low) & (r <= high) & (r < math.inf)
         if inside.any():
-            out[inside] = self._pdf(r[inside])
+            out[inside] = self._checked(self._pdf(r[inside]), "_pdf", "r", r[inside])
         return out
 
     def _cdf_all(self, r):
@@ -625,7 +647,8 @@ class SizeDistribution(Model):
         out[np.isnan(r)] = np.nan
         inside = (r >= low) & (r < high)
         if inside.any():
-            out[inside] = np.clip(self._cdf(r[inside]), 0.0, 1.0)
+            out[inside] = np.clip(self._checked(self._cdf(r[inside]), "_cdf", "r", r[inside]),
+                                  0.0, 1.0)
         return out + 0.0  # no -0.0 from a clipped cancellation
 
     def _sf_all(self, r):
@@ -637,7 +660,8 @@ class SizeDistribution(Model):
         out[np.isnan(r)] = np.nan
         inside = (r >= low) & (r < high)
         if inside.any():
-            out[inside] = np.clip(self._sf(r[inside]), 0.0, 1.0)
+            out[inside] = np.clip(self._checked(self._sf(r[inside]), "_sf", "r", r[inside]),
+                                  0.0, 1.0)
         return out + 0.0
 
     def _check_probability(self, q, what: str, arg: str):
@@ -660,7 +684,7 @@ class SizeDistribution(Model):
         out = np.where(q <= 0.0, low, high).astype(float)
         inside = (q > 0.0) & (q < 1.0)
         if inside.any():
-            out[inside] = self._ppf(q[inside])
+            out[inside] = self._checked(self._ppf(q[inside]), "_ppf", "q", q[inside])
         return out
 
     def _isf_all(self, p):
@@ -671,7 +695,7 @@ class SizeDistribution(Model):
         out = np.where(p >= 1.0, low, high).astype(float)
         inside = (p > 0.0) & (p < 1.0)
         if inside.any():
-            out[inside] = self._isf(p[inside])
+            out[inside] = self._checked(self._isf(p[inside]), "_isf", "p", p[inside])
         return out
 
     def _partial_moment_all(self, k: float, r):
@@ -692,9 +716,13 @@ class SizeDistribution(Model):
 
     def _invert(self, q, *, upper: bool):
         """Vectorised bisection for ``F(r) = q`` (or ``S(r) = q`` when ``upper``): the
-        generalised inverse, robust for jumps (atoms) and flat stretches of the cdf."""
+        generalised inverse, robust for jumps (atoms) and flat stretches of the cdf.
+
+        A NaN from the kernel is refused (:class:`PluginError`): every comparison with it is
+        false, which would move the bracket to one end and return a bound of the support."""
         import numpy as np
 
+        kernel = "_sf" if upper else "_cdf"
         q = np.asarray(q, dtype=float)
         low, high = self.support
         lo = np.full(q.shape, low)
@@ -705,7 +733,12 @@ class SizeDistribution(Model):
             scale = max(self._central_radius(), low, 1e-300)
             hi = np.full(q.shape, max(2.0 * scale, low + scale))
             for _ in range(2100):
-                short = (self._sf(hi) > q) if upper else (self._cdf(hi) < q)
+                values = self._sf(hi) if upper else self._cdf(hi)
+                if np.isnan(values).any():
+                    # only where hi is still a radius: past the floats it is outside the support
+                    finite = np.isfinite(hi)
+                    self._checked(np.where(finite, values, 0.0), kernel, "r", hi)
+                short = (values > q) if upper else (values < q)
                 if not short.any():
                     break
                 hi = np.where(short, hi * 2.0, hi)
@@ -715,7 +748,11 @@ class SizeDistribution(Model):
             if done.all():
                 break
             # invariant: F(lo) < q <= F(hi); for upper: S(lo) > q >= S(hi)
-            go_up = (self._sf(mid) > q) if upper else (self._cdf(mid) < q)
+            values = self._sf(mid) if upper else self._cdf(mid)
+            if np.isnan(values).any():
+                # (a finished point's mid may be the support's end, outside the kernel's domain)
+                self._checked(np.where(done, 0.0, values), kernel, "r", mid)
+            go_up = (values > q) if upper else (values < q)
             lo = np.where(go_up & ~done, mid, lo)
             hi = np.where(go_up | done, hi, mid)
         return hi
@@ -724,6 +761,40 @@ class SizeDistribution(Model):
         """A radius [m] of typical size, to start a bracket from (override if moments are
         costly)."""
         return self.moment(1)
+
+    def _checked(self, values, kernel: str, arg: str, at):
+        """``values``, returned by ``kernel`` at ``arg = at`` (non-NaN inputs), or
+        :class:`PluginError` where one of them is NaN: a NaN cdf packs equal spheres (every
+        bisection against it ends at the lower end of the support) and a NaN density gives NaN
+        moments, silently."""
+        import numpy as np
+
+        values = np.asarray(values, dtype=float)
+        nan = np.isnan(values)
+        if not nan.any():
+            return values
+        nan, at = np.broadcast_arrays(nan, np.asarray(at, dtype=float))
+        value = float(at[nan].flat[0])
+        if kernel == "_sf" and type(self)._sf is SizeDistribution._sf:
+            kernel = "_cdf (through the default _sf, 1 - _cdf)"
+        elif kernel in ("_ppf", "_isf") and getattr(type(self), kernel) is \
+                getattr(SizeDistribution, kernel):
+            kernel = f"_cdf (through the default {kernel})"
+        low, high = self.support
+        where = (f"at a probability {arg} = {value!r} in (0, 1)" if arg in ("q", "p") else
+                 f"when asked for n = {int(value)} radii" if arg == "n" else
+                 f"at r = {value!r} m, inside the support [{low!r}, {high!r}] m")
+        raise PluginError(
+            f"{self._kernel_owner()}: its kernel {kernel} returned NaN {where} "
+            f"({int(nan.sum())} of {nan.size} values). A distribution's kernels must give "
+            "numbers everywhere in its support; this is a defect of the distribution: fix the "
+            "kernel (or tell its authors).")
+
+    def _kernel_owner(self) -> str:
+        """The distribution and where its class comes from, for messages blaming a kernel."""
+        from solderpaste.core.viscosity import plugin_origin
+
+        return f"{self._owner()} ({plugin_origin(self)})"
 
 
 class WeightedView(SizeDistribution):
@@ -843,6 +914,9 @@ class WeightedView(SizeDistribution):
 
     def _has_density(self) -> bool:
         return self.base._has_density()
+
+    def _kernel_owner(self) -> str:
+        return f"the r^{self.power:g}-weighted view of {self.base._kernel_owner()}"
 
     def _breakpoints(self):
         return self.base._breakpoints()

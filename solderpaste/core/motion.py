@@ -6,7 +6,9 @@ A motion law implements four small kernels on plain float arrays — :meth:`_dis
 velocity changes sign) — and gets everything else from this base class (template method):
 validation, xarray wrapping, the cutting of a stroke into monotone pieces, the level
 crossings of any position found by guaranteed bracketing, crossing counts for many positions
-at once, and the vectorised root finder the printing-stroke analysis uses.
+at once, and the vectorised root finder the printing-stroke analysis uses. A kernel's NaN at
+a finite time is refused as the law's defect (:class:`~solderpaste.core.errors.PluginError`);
+a value beyond the floats as the time's (:class:`~solderpaste.core.errors.ParameterError`).
 
 Why turning points are enough: between two consecutive turning points the displacement is
 monotone, so a piece holds at most one crossing of any level, and whether it holds one is
@@ -116,15 +118,21 @@ class MotionLaw(Model):
     # -- kernels a law implements ------------------------------------------------------------
     def _displacement(self, t):
         """``S(t)`` [m] on a float array of times [s]."""
-        raise NotImplementedError
+        raise NotImplementedError(self._missing_kernel(
+            "_displacement(self, t)", "return the displacement S [m] of the tip as a float array "
+            "of t's shape, for times t [s] given as a float array"))
 
     def _velocity(self, t):
         """``dS/dt`` [m/s] on a float array of times [s]."""
-        raise NotImplementedError
+        raise NotImplementedError(self._missing_kernel(
+            "_velocity(self, t)", "return the velocity dS/dt [m/s] as a float array of t's "
+            "shape, for times t [s] given as a float array"))
 
     def _acceleration(self, t):
         """``d2S/dt2`` [m/s2] on a float array of times [s]."""
-        raise NotImplementedError
+        raise NotImplementedError(self._missing_kernel(
+            "_acceleration(self, t)", "return the acceleration d2S/dt2 [m/s2] as a float array "
+            "of t's shape, for times t [s] given as a float array"))
 
     def _turning_points(self, t0: float, t1: float):
         """Sorted times in the closed interval ``[t0, t1]`` at which the velocity changes sign.
@@ -133,7 +141,19 @@ class MotionLaw(Model):
         monotone. A zero of the velocity without a change of sign (a stop) is not a turning
         point. ``t0 <= t1`` are finite floats; return a 1-D float array (possibly empty).
         """
-        raise NotImplementedError
+        raise NotImplementedError(self._missing_kernel(
+            "_turning_points(self, t0, t1)", "return the sorted times [s] in [t0, t1] at which "
+            "the velocity changes sign, as a 1-D float array (empty if there are none)"))
+
+    def _missing_kernel(self, signature: str, what: str) -> str:
+        return (f"{self._kernel_owner()} does not implement {signature}, which every "
+                f"MotionLaw must: {what}.")
+
+    def _kernel_owner(self) -> str:
+        """The law and where its class comes from, for messages blaming a kernel."""
+        from solderpaste.core.viscosity import plugin_origin
+
+        return f"{self._owner()} ({plugin_origin(self)})"
 
     # -- hooks with safe defaults ------------------------------------------------------------
     def _inverse(self, level, lo, hi):
@@ -347,18 +367,47 @@ class MotionLaw(Model):
     def _finite(self, kernel, t, what: str):
         """``kernel(t)`` broadcast to ``t``'s shape, or :class:`ParameterError` where a finite
         time gives a value beyond the floats (``S = V0 t`` at 1e308 s and 2 m/s): refused,
-        not a silent inf."""
+        not a silent inf.
+
+        A NaN is an overflow too where the kernel overflows on the way to it (``inf - inf``);
+        otherwise the kernel gave no number at a time it was given, and that is the law's
+        defect (:class:`PluginError`), not the user's time."""
         import numpy as np
 
         with np.errstate(over="ignore", invalid="ignore"):
             out = np.asarray(kernel(t), dtype=float)
         out = np.broadcast_to(out, np.shape(t)) if out.shape != np.shape(t) else out
         if not np.all(np.isfinite(out)):
-            bad = float(np.broadcast_to(t, out.shape)[~np.isfinite(out)].flat[0])
+            times = np.broadcast_to(t, out.shape)
+            nan = np.isnan(out)
+            if nan.any() and not self._overflows(kernel, times[nan]):
+                name = getattr(kernel, "__name__", repr(kernel))
+                raise PluginError(
+                    f"{what} of {self._kernel_owner()}: its kernel {name} returned NaN at "
+                    f"t = {float(times[nan].flat[0])!r} s ({int(nan.sum())} of {nan.size} "
+                    "values), a finite time at which it overflows nowhere. A motion law's "
+                    "kernels must give a number at every finite time; this is a defect of the "
+                    "law: fix the kernel (or tell its authors).")
+            bad = float(times[~np.isfinite(out)].flat[0])
             raise ParameterError(f"{what} of {self._owner()}: t = {bad!r} s is not allowed; the "
                                  f"{what.split()[-1]} overflows there (it is beyond the largest "
                                  "float). Shift the time origin closer to the stroke.")
         return out
+
+    @staticmethod
+    def _overflows(kernel, t) -> bool:
+        """Whether ``kernel(t)`` overflows a float on the way (numpy's overflow flag, or
+        Python's OverflowError): a NaN it then gives (``inf - inf``, ``sin(inf)``) comes from
+        the times, not from a defect. An overflow the kernel hides under its own
+        ``np.errstate(over="ignore")`` is not seen."""
+        import numpy as np
+
+        try:
+            with np.errstate(over="raise", invalid="ignore", divide="ignore", under="ignore"):
+                kernel(np.array(t, dtype=float))
+        except (FloatingPointError, OverflowError):
+            return True
+        return False
 
     def _interval(self, t0: Any, t1: Any, what: str) -> tuple[float, float]:
         import math

@@ -49,7 +49,7 @@ import time
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from solderpaste.core.errors import ParameterError
+from solderpaste.core.errors import ParameterError, PluginError
 from solderpaste.core.model import Model
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -475,7 +475,20 @@ class RelaxationAlgorithm(Model):
                recorder: HistoryRecorder) -> PackingState:
         """Relax ``state`` (a private copy, which may be changed in place); return the final
         state."""
-        raise NotImplementedError
+        raise NotImplementedError(
+            f"{self._kernel_owner()} does not implement _relax(self, state, rng, *, tolerance, "
+            "recorder), which every RelaxationAlgorithm must: move the particles of state (a "
+            "PackingState, changed in place or replaced) until the mean relative overlap is "
+            "below tolerance, recording each sweep with recorder.record(...) and ending with "
+            "recorder.finish(...), and return the final PackingState (the same particles and "
+            "boundary).")
+
+    def _kernel_owner(self) -> str:
+        """The algorithm and where its class comes from, for messages blaming ``_relax``."""
+        from solderpaste.core.viscosity import plugin_origin
+
+        return f"relaxation {self.name!r} ({plugin_origin(self)})" if self.name else \
+            f"relaxation algorithm {plugin_origin(self)}"
 
     def expected_sweeps(self, state: PackingState) -> int | None:
         """A rough number of sweeps, for the progress bar; ``None`` when unknown."""
@@ -554,6 +567,29 @@ class RelaxationAlgorithm(Model):
         finally:
             recorder.close()
         if recorder.history is None:
-            raise RuntimeError(f"{self._owner()} did not finish its history (a bug in the "
-                               "algorithm)")
+            raise PluginError(f"{self._kernel_owner()}: _relax returned without calling "
+                              "recorder.finish(...), so there is no history; a defect of the "
+                              "algorithm: end _relax with recorder.finish(converged=..., "
+                              "final_mean_overlap=..., final_max_overlap=..., "
+                              "final_overlap_pairs=...).")
+        self._check_final(final, work)
         return final, recorder.history
+
+    def _check_final(self, final: Any, start: PackingState) -> None:
+        """Refuse a final state that is not a packing of the particles relaxed: the studies
+        read its radii, centres and box (a None would fail far away, after the work)."""
+        problem = None
+        if not isinstance(final, PackingState):
+            problem = (f"returned {type(final).__name__} ({final!r:.60}), not the final "
+                       "PackingState")
+        elif final.n_particles != start.n_particles:
+            problem = (f"returned a PackingState of {final.n_particles} particles for a start "
+                       f"of {start.n_particles}; a relaxation moves particles, it neither "
+                       "adds nor removes them")
+        elif final.boundary != start.boundary:
+            problem = (f"returned a PackingState with boundary {final.boundary!r} for a start "
+                       f"with boundary {start.boundary!r}; a relaxation keeps the boundary")
+        if problem is not None:
+            raise PluginError(f"{self._kernel_owner()}: _relax {problem}. A defect of the "
+                              "algorithm: return the state it was given (changed in place) or "
+                              "a new PackingState of the same particles and boundary.")

@@ -4,7 +4,10 @@ The public methods on the base class validate and broadcast their inputs, wrap x
 and apply the error policy; a model implements only the small kernel
 :meth:`ViscosityModel._log_relative_viscosity` (and, where a direct formula is more accurate,
 :meth:`ViscosityModel._relative_viscosity`), which receives plain float arrays already inside
-the model's domain.
+the model's domain. A kernel's result of another shape than ``phi``'s, or NaN inside the
+domain from a model that does not declare :attr:`ViscosityModel.may_be_undefined`, is refused
+with a :class:`~solderpaste.core.errors.PluginError` naming the model, its distribution and the
+kernel.
 """
 
 from __future__ import annotations
@@ -12,11 +15,11 @@ from __future__ import annotations
 import sys
 from typing import Any, ClassVar
 
-from solderpaste.core.errors import ParameterError
+from solderpaste.core.errors import ParameterError, PluginError
 from solderpaste.core.model import Model
 from solderpaste.core.parameters import broadcast_together, real_array
 
-__all__ = ["DomainError", "ViscosityModel", "log1m_ratio", "one_minus_ratio"]
+__all__ = ["DomainError", "ViscosityModel", "log1m_ratio", "one_minus_ratio", "plugin_origin"]
 
 _ERRORS = ("raise", "nan")
 
@@ -47,6 +50,29 @@ class DomainError(ParameterError):
 
     def __reduce__(self):  # pickled through process pools with both parts
         return type(self), (self.detail, self.advice)
+
+
+def plugin_origin(model: Any) -> str:
+    """Where the class of ``model`` (an instance or a class) comes from, for the messages
+    that blame a kernel: ``"class my_plugin.models.NanModel, from distribution 'my-plugin'
+    1.0"``.
+
+    The distribution is the one the process-wide registry lists for the class; where the
+    class is registered under no entry (made in a session, not loaded by name), only its
+    module and name are given.
+    """
+    cls = model if isinstance(model, type) else type(model)
+    label = f"class {cls.__module__}.{cls.__qualname__}"
+    try:
+        from solderpaste.core import registry
+
+        target = f"{cls.__module__}:{cls.__qualname__}"
+        for entry in registry.get_registry().entries(getattr(cls, "kind", "") or None):
+            if entry.target == target or registry._class_cache.get(entry) is cls:
+                return f"{label}, from distribution {entry.distribution!r} {entry.version}"
+    except Exception:  # an error message must not fail for want of a registry
+        pass
+    return label
 
 
 def _is_xarray(x: Any) -> bool:
@@ -103,7 +129,11 @@ class ViscosityModel(Model):
     # -- kernels a model implements ----------------------------------------------------------
     def _log_relative_viscosity(self, phi, phi_m):
         """``ln eta_r`` on float arrays inside the domain. ``phi_m`` is None if unused."""
-        raise NotImplementedError
+        raise NotImplementedError(
+            f"{self._owner()} ({plugin_origin(self)}) does not implement "
+            "_log_relative_viscosity(self, phi, phi_m), which every ViscosityModel must: "
+            "return ln eta_r [1] as a float array of phi's shape, for phi [1] and phi_m [1] "
+            "(None where the model does not use it) given as float arrays inside the domain.")
 
     def _relative_viscosity(self, phi, phi_m):
         """``eta_r`` on float arrays inside the domain; default ``exp`` of the log kernel.
@@ -218,23 +248,72 @@ class ViscosityModel(Model):
         valid = (phi >= 0.0) if self.min_solid_fraction_inclusive else (phi > 0.0)
         valid &= (phi < limit) if limit is not None else (phi <= 1.0)
         if valid.all():
-            out = np.asarray(kernel(phi, pm), dtype=float)
+            out = self._kernel_values(kernel, phi, pm, errors, what)
         elif errors == "raise":
             raise self._domain_error(phi, limit, valid, what)
         else:
             out = np.full(np.broadcast(phi, valid).shape, np.nan)
             sub_pm = pm if pm is None or pm.ndim == 0 else pm[valid]
             if valid.any():
-                out[valid] = kernel(phi[valid], sub_pm)
-        if errors == "raise" and self.may_be_undefined:
-            undefined = np.isnan(out)
-            if undefined.any():
-                raise self._undefined_error(phi, undefined, what)
+                out[valid] = self._kernel_values(kernel, phi[valid], sub_pm, errors, what)
         return float(out) if scalar and out.ndim == 0 else out
+
+    def _kernel_values(self, kernel, phi, pm, errors, what):
+        """``kernel(phi, pm)`` at ``phi`` inside the domain, as a float array.
+
+        Refused with :class:`PluginError`: an array of another shape than ``phi``'s (it would
+        be broadcast into wrong values, or fail in numpy), and NaN from a model that does not
+        declare :attr:`may_be_undefined`, whatever ``errors`` says (that policy is about
+        ``phi`` outside the domain). A model that declares it gives :class:`DomainError`
+        there under ``errors="raise"``, and NaN under ``errors="nan"``.
+        """
+        import numpy as np
+
+        out = np.asarray(kernel(phi, pm), dtype=float)
+        if out.shape != phi.shape:
+            raise PluginError(
+                f"{what} of {self._owner()} ({plugin_origin(self)}): its kernel "
+                f"{self._kernel_name(kernel)} returned an array of shape {out.shape} for phi of "
+                f"shape {phi.shape}; a kernel must return one value per phi, in phi's shape. "
+                "This is a defect of the model: fix its kernel (or tell its authors).")
+        # max propagates NaN: one reduction, with no mask, unless there is a NaN to place.
+        if out.size and np.isnan(out.max()):
+            undefined = np.isnan(out)
+            if not self.may_be_undefined:
+                raise self._kernel_nan_error(kernel, phi, pm, undefined, what)
+            if errors == "raise":
+                raise self._undefined_error(phi, undefined, what)
+        return out
+
+    def _kernel_name(self, kernel) -> str:
+        name = getattr(kernel, "__name__", repr(kernel))
+        if name == "_relative_viscosity" and \
+                type(self)._relative_viscosity is ViscosityModel._relative_viscosity:
+            return "_log_relative_viscosity (through the default _relative_viscosity)"
+        return name
+
+    def _kernel_nan_error(self, kernel, phi, pm, undefined, what):
+        import numpy as np
+
+        def first(values):
+            at = np.broadcast_to(values, undefined.shape)
+            return float(at[undefined].flat[0]) if undefined.ndim else float(at)
+
+        value = first(phi)
+        with_pm = "" if pm is None else f", phi_m = {first(pm)!r}"
+        return PluginError(
+            f"{what} of {self._owner()} ({plugin_origin(self)}): its kernel "
+            f"{self._kernel_name(kernel)} returned NaN at phi = {value!r}{with_pm} "
+            f"({int(undefined.sum())} of {undefined.size} values), inside the model's domain. "
+            "A model may give NaN there only if it declares may_be_undefined = True (and says "
+            "why in _undefined_reason); this is a defect of the model: fix its kernel, or "
+            "declare where it is undefined.")
 
     #: Whether a kernel may return NaN inside the phi domain, where the model itself is
     #: undefined (a power series whose value turns negative). Such NaN is turned into a
-    #: :class:`ParameterError` under ``errors="raise"``, never returned silently.
+    #: :class:`ParameterError` under ``errors="raise"``, never returned silently. A NaN
+    #: inside the domain from a model that does not declare this is a defect of its kernel:
+    #: :class:`PluginError`, under either ``errors``.
     may_be_undefined: ClassVar[bool] = False
 
     def _undefined_reason(self) -> str:
