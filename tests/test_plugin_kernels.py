@@ -387,6 +387,22 @@ def test_a_nan_that_follows_an_overflow_keeps_its_parameter_error_beside_a_kerne
         NanAfterOneSecond().displacement(2.0)
 
 
+def _no_kernel_classes():
+    from solderpaste.core.flow_curve import FlowCurve
+    from solderpaste.core.resistance import PairResistance
+
+    class NoKernelResistance(PairResistance):
+        name = "no-kernel-resistance"
+
+    class NoKernelCurve(FlowCurve):
+        name = "no-kernel-curve"
+
+    return NoKernelResistance, NoKernelCurve
+
+
+_NoKernelResistance, _NoKernelCurve = _no_kernel_classes()
+
+
 # -- base kernels not implemented -------------------------------------------------------------
 @pytest.mark.parametrize("call, message", [
     (lambda: NoKernelViscosity().relative_viscosity(0.3, 0.6),
@@ -412,6 +428,15 @@ def test_a_nan_that_follows_an_overflow_keeps_its_parameter_error_beside_a_kerne
     (lambda: NoKernelLaw().acceleration(0.0), r"does not implement _acceleration\(self, t\)"),
     (lambda: NoKernelLaw().turning_points(0.0, 1.0),
      r"does not implement _turning_points\(self, t0, t1\), which every MotionLaw must"),
+    (lambda: _NoKernelResistance()._squeeze(np.ones(1), np.ones(1)),
+     r"resistance 'no-kernel-resistance' \(class .*NoKernelResistance\) does not implement "
+     r"_squeeze\(self, xi, lam\), which every PairResistance must: return the dimensionless "
+     r"resistance X11A"),
+    (lambda: _NoKernelResistance()._shear(np.ones(1), np.ones(1)),
+     r"does not implement _shear\(self, xi, lam\), which every PairResistance must"),
+    (lambda: _NoKernelCurve()._shear_stress(np.ones(1)),
+     r"flow-curve 'no-kernel-curve' \(class .*NoKernelCurve\) does not implement "
+     r"_shear_stress\(self, rate\), which every FlowCurve must: return the shear stress"),
 ])
 def test_a_base_kernel_left_unimplemented_names_the_class_and_what_to_implement(call, message):
     # Was a NotImplementedError with an empty message.
