@@ -138,7 +138,8 @@ class LubricationAccuracy(Study):
     name = "lubrication-accuracy"
     summary = "Relative error of each lubrication asymptote against the exact resistance"
     title = "Accuracy of the lubrication asymptotes against the exact two-sphere resistance"
-    model_slots = (ModelSlot("resistance", many=True, required=False, default=(
+    model_slots = (ModelSlot("resistance", swept_dimensions=False,
+                             many=True, required=False, default=(
         {"name": "thesis-asymptote", "label": "thesis (6.21), (6.23)"},
         {"name": "thesis-asymptote", "across": "6.25", "label": "thesis (6.21), (6.25)"},
         {"name": "jeffrey-onishi-near-field", "order": "logarithm", "label": "JO g1, g2"},
@@ -398,7 +399,8 @@ class ForceRatio(Study):
     name = "force-ratio"
     summary = "Unequal against equal pair at equal volume and centre distance (Figs 6.12-6.14)"
     title = "Effect of the size ratio on the forces between neighbours (thesis Figures 6.12-6.14)"
-    model_slots = (ModelSlot("resistance", many=True, required=False, default=(
+    model_slots = (ModelSlot("resistance", swept_dimensions=False,
+                             many=True, required=False, default=(
         {"name": "thesis-asymptote", "across": "6.25", "label": "thesis (6.21), (6.25)"},
         {"name": "jeffrey-onishi", "label": "exact (Jeffrey & Onishi)"},
     ), description="the resistance models compared"),)
@@ -517,7 +519,8 @@ class WallResistance(Study):
     name = "wall-resistance"
     summary = "Sphere-wall resistance: (3.6) against Goldman-Cox-Brenner and Brenner; (3.7)"
     title = "Resistance of a plane wall on a sphere: the squeegee's (3.6), (3.7) against theory"
-    model_slots = (ModelSlot("resistance", many=True, required=False, default=(
+    model_slots = (ModelSlot("resistance", swept_dimensions=False,
+                             many=True, required=False, default=(
         {"name": "thesis-asymptote", "label": "thesis (3.6)"},
         {"name": "sphere-wall", "label": "Goldman-Cox-Brenner, Brenner"},
         {"name": "sphere-wall", "parallel": "faxen", "label": "Faxen, Brenner"},

@@ -157,7 +157,8 @@ _UNCONVERGED = Parameter("unconverged", "exclude", "", "packings whose relaxatio
                          choices=("exclude", "raise", "include"))
 _LABEL = Parameter("label", None, "", "the model's label in the Dataset", kind="str",
                    optional=True)
-_RELAX_SLOT = ModelSlot("relaxation", many=False, required=False, default=("relocation",),
+_RELAX_SLOT = ModelSlot("relaxation", swept_dimensions=False,
+                        many=False, required=False, default=("relocation",),
                         description="the relaxation algorithm")
 
 
@@ -436,7 +437,7 @@ class MicrostructureStudy(Study):
     summary = "A paste's microstructure: separation, disturbance, neighbours, gaps, g(r)"
     title = "Microstructure of a dense suspension (thesis 5.4.2, Figures 5.22-5.24)"
     model_slots = (
-        ModelSlot("distribution", many=True, required=False,
+        ModelSlot("distribution", swept_dimensions=False, many=True, required=False,
                   description="the powders (or packing_archive)"),
         _RELAX_SLOT,
     )
@@ -729,7 +730,7 @@ def _viscosity_of(model_choice, phi, rho_mean, rho_se):
     return value, err, limit
 
 
-_VISC_SLOT = ModelSlot("viscosity", many=True, required=False,
+_VISC_SLOT = ModelSlot("viscosity", swept_dimensions=False, many=True, required=False,
                        default=({"name": "sengun"}, {"name": "modified-n", "n": 1.5}),
                        description="viscosity models that take phi_m from the packing density")
 
@@ -752,7 +753,8 @@ class PowderViscosity(Study):
     summary = "Relative viscosity from simulated packings of powders (Figures 6.8, 6.9, Table 6.1)"
     title = "Powder -> packing -> viscosity (thesis Figures 6.8, 6.9, Table 6.1)"
     model_slots = (
-        ModelSlot("distribution", many=True, required=True, description="the powders"),
+        ModelSlot("distribution", swept_dimensions=False,
+                  many=True, required=True, description="the powders"),
         _RELAX_SLOT, _VISC_SLOT,
     )
     model_options = (_LABEL,)
@@ -899,9 +901,10 @@ class PowderDesign(Study):
     summary = "Powders in a size window and the two-powder mixture of lowest viscosity (6.10)"
     title = "Powder design inside a size window (thesis Figure 6.10)"
     model_slots = (
-        ModelSlot("distribution", many=True, required=True, description="powders to compare"),
+        ModelSlot("distribution", swept_dimensions=False,
+                  many=True, required=True, description="powders to compare"),
         _RELAX_SLOT,
-        ModelSlot("viscosity", many=False, required=False,
+        ModelSlot("viscosity", swept_dimensions=False, many=False, required=False,
                   default=({"name": "modified-n", "n": 1.5},),
                   description="the viscosity model ((6.17) by default)"),
     )

@@ -349,11 +349,13 @@ class PairForcesStudy(Study):
     summary = "Lubrication forces of every neighbour pair of simulated pastes, by size class"
     title = "Pair forces over simulated pastes against the powder (thesis 6.2, 5.4.2)"
     model_slots = (
-        ModelSlot("distribution", many=True, required=True,
+        ModelSlot("distribution", swept_dimensions=False, many=True, required=True,
                   description="the powders compared (one paste each, per seed)"),
-        ModelSlot("resistance", many=False, required=False, default=("thesis-asymptote",),
+        ModelSlot("resistance", swept_dimensions=False,
+                  many=False, required=False, default=("thesis-asymptote",),
                   description="the pair resistance model"),
-        ModelSlot("relaxation", many=False, required=False, default=("relocation",),
+        ModelSlot("relaxation", swept_dimensions=False,
+                  many=False, required=False, default=("relocation",),
                   description="the relaxation algorithm of the packing"),
     )
     model_options = (Parameter("label", None, "", "the model's label in the Dataset",
