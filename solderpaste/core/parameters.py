@@ -154,6 +154,43 @@ class Parameter:
             return value
         return self._number(value, value, owner)
 
+    def validate_many(self, values: Any, owner: str) -> tuple[Any, ...]:
+        """``tuple(self.validate(v, owner) for v in values)``, vectorised for a 1-D float array
+        (the values of a ``{start, stop, num}`` grid) of a ``"float"`` or ``"int"`` parameter.
+
+        The same values come back (Python floats or ints) and a refused value raises the same
+        :class:`ParameterError` as :meth:`validate` does for the first one refused: finiteness,
+        the range and, for ``"int"``, whole numbers are checked with numpy, and the first value
+        that fails goes through :meth:`validate` for its message. Anything else (other kinds,
+        bounds no float holds exactly) is validated value by value.
+        """
+        import numpy as np
+
+        arr = values if isinstance(values, np.ndarray) else None
+        exact = all(b is None or (isinstance(b, numbers.Real) and float(b) == b)
+                    for b in (self.low, self.high))
+        if (arr is None or arr.ndim != 1 or arr.dtype != np.float64
+                or self.kind not in ("float", "int") or not exact):
+            items = values.tolist() if isinstance(values, np.ndarray) else values
+            return tuple(self.validate(v, owner) for v in items)  # Python numbers, as given
+        ok = np.isfinite(arr)
+        with np.errstate(invalid="ignore"):
+            if self.low is not None:
+                ok &= arr >= self.low if self.low_inclusive else arr > self.low
+            if self.high is not None:
+                ok &= arr <= self.high if self.high_inclusive else arr < self.high
+            if self.kind == "int":
+                ok &= np.floor(arr) == arr
+        bad = np.flatnonzero(~ok)
+        if bad.size:
+            self.validate(float(arr[bad[0]]), owner)  # raises: the scalar path's message
+            return tuple(self.validate(v, owner) for v in arr.tolist())  # (not reached)
+        if self.kind == "float":
+            return tuple(arr.tolist())
+        if arr.size and np.abs(arr).max() < 2.0 ** 63:
+            return tuple(arr.astype(np.int64).tolist())
+        return tuple(int(v) for v in arr.tolist())
+
     def _from_string(self, text: str, whole: Any, owner: str) -> Fraction | float:
         """A number given as a string: ``"20 mm/s"`` converted to SI by
         :func:`~solderpaste.core.units.to_si`; for a dimensionless parameter a plain number

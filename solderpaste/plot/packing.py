@@ -9,10 +9,10 @@ from __future__ import annotations
 from solderpaste.plot._common import axis_label as _label, not_computed as _missing
 
 __all__ = [
-    "plot_contact_histogram", "plot_convergence", "plot_convergence_vs_number",
-    "plot_cross_section", "plot_density_vs_number", "plot_history", "plot_radius_by_contacts",
-    "plot_sweep_contact_histogram", "plot_sweep_contact_number", "plot_sweep_density",
-    "plot_wall_density",
+    "error_with_uncertainty", "plot_contact_histogram", "plot_convergence",
+    "plot_convergence_vs_number", "plot_cross_section", "plot_density_vs_number",
+    "plot_history", "plot_radius_by_contacts", "plot_sweep_contact_histogram",
+    "plot_sweep_contact_number", "plot_sweep_density", "plot_wall_density",
 ]
 
 
@@ -267,23 +267,56 @@ def plot_sweep_contact_histogram(ds):
 
 
 # -- convergence -----------------------------------------------------------------------------------
+def error_with_uncertainty(ax, wall, error, uncertainty, label: str, **style):
+    """Error against wall time on log-log axes, with the reference's uncertainty as bars.
+
+    A point whose error is 0 (the tightest tolerance where the limit was not extrapolated: the
+    reference is that point itself) is drawn as an upper limit at its uncertainty, rather than
+    dropped by the log axis. Returns the line (for its colour).
+    """
+    import numpy as np
+
+    w, e = np.asarray(wall, dtype=float), np.asarray(error, dtype=float)
+    u = np.broadcast_to(np.asarray(uncertainty, dtype=float), e.shape)
+    seen = np.isfinite(w) & (w > 0)
+    pos = seen & np.isfinite(e) & (e > 0)
+    line, = ax.loglog(w[pos], e[pos], "o-", label=label, **style)
+    bars = pos & np.isfinite(u) & (u > 0)
+    if bars.any():
+        below = np.minimum(u[bars], 0.9 * e[bars])  # a bar reaching 0 leaves the log axis
+        ax.errorbar(w[bars], e[bars], yerr=[below, u[bars]], fmt="none", capsize=2, lw=0.8,
+                    color=line.get_color())
+    zero = seen & (e == 0) & np.isfinite(u) & (u > 0)
+    if zero.any():
+        ax.errorbar(w[zero], u[zero], yerr=0.5 * u[zero], uplims=True, fmt="v", capsize=2,
+                    color=line.get_color(),
+                    label=f"{label}: reference itself (0), its uncertainty")
+    return line
+
+
 def plot_convergence(ds):
     """Error against run time: the density's tolerance error against the wall time, one line
-    per particle number, and its standard error over seeds."""
+    per particle number, with the uncertainty of its reference (the estimated limit of zero
+    tolerance; where that is the tightest tolerance itself, its point is drawn at its
+    uncertainty), and the standard error over seeds."""
     import numpy as np
 
     fig, ax = _figure()
-    if "density_tolerance_error" not in ds or "wall_time" not in ds:
-        _missing(ax, "density_tolerance_error", "wall_time")
+    needed = ("density_tolerance_error", "density_reference_uncertainty", "wall_time")
+    if not all(v in ds for v in needed):
+        _missing(ax, *needed)
         return _finish(fig, ax, ds, "error against run time")
     err = ds["density_tolerance_error"].mean("seed")
     wall = ds["wall_time"].mean("seed")
+    unc = ds["density_reference_uncertainty"]
     for ni, n in enumerate(ds["n_particles"].values):
         e = err.isel(n_particles=ni).values
         w = wall.isel(n_particles=ni).values
-        shown = e > 0
-        line, = ax.loglog(w[shown], e[shown], "o-", label=f"N={int(n)}: tolerance error")
-        for tol, wi, ei in zip(ds["tolerance"].values[shown], w[shown], e[shown]):
+        u = float(unc.isel(n_particles=ni))
+        line = error_with_uncertainty(ax, w, e, u, f"N={int(n)}: tolerance error")
+        shown = (e > 0) | ((e == 0) & np.isfinite(u) & (u > 0))
+        for tol, wi, ei in zip(ds["tolerance"].values[shown], w[shown],
+                               np.where(e > 0, e, u)[shown]):
             ax.annotate(f"{tol:.0e}", (wi, ei), fontsize=6, textcoords="offset points",
                         xytext=(3, 3))
         if "density_standard_error" in ds:

@@ -46,22 +46,28 @@ def plot_comparison(ds):
 
 
 def plot_error_vs_time(ds):
-    """Error against run time: the density's tolerance error and the largest overlap left,
-    against the wall time, per algorithm."""
+    """Error against run time: the density's tolerance error (with the uncertainty of its
+    reference, the estimated limit of zero tolerance; where that is the tightest tolerance
+    itself, its point is drawn at its uncertainty) and the largest overlap left, against the
+    wall time, per algorithm."""
     import matplotlib.pyplot as plt
-    import numpy as np
+
+    from solderpaste.plot.packing import error_with_uncertainty
 
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
-    if "density_tolerance_error" not in ds or "wall_time" not in ds:
-        _missing(ax, "density_tolerance_error", "wall_time")
+    needed = ("density_tolerance_error", "density_reference_uncertainty", "wall_time")
+    if not all(v in ds for v in needed):
+        _missing(ax, *needed)
         fig.tight_layout()
         return fig
     err = ds["density_tolerance_error"].mean(["distribution", "seed"])
     wall = ds["wall_time"].mean(["distribution", "seed"])
+    # the largest over the powders: one bar per algorithm
+    unc = ds["density_reference_uncertainty"].max("distribution")
     for ai, alg in enumerate(ds["algorithm"].values):
         e, w = err.isel(algorithm=ai).values, wall.isel(algorithm=ai).values
-        shown = e > 0
-        line, = ax.loglog(w[shown], e[shown], "o-", label=f"{alg}: density error")
+        line = error_with_uncertainty(ax, w, e, float(unc.isel(algorithm=ai)),
+                                      f"{alg}: density error")
         if "final_max_overlap" in ds:
             m = ds["final_max_overlap"].mean(["distribution", "seed"]).isel(algorithm=ai).values
             ok = m > 0

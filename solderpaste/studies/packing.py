@@ -7,7 +7,9 @@
 - ``packing-sweep`` — packing density and contact number over size distributions, their
   parameters, particle numbers and seeds (Figures 5.16, 5.18, 5.19);
 - ``packing-convergence`` — density and contact number against the overlap tolerance and
-  against the particle number, each with its wall time: error against run time.
+  against the particle number, each with its wall time: error against run time, the error
+  from the tolerance measured against an estimated limit of zero tolerance with its
+  uncertainty (:func:`tolerance_reference`).
 
 The powder is ``[models] distribution`` (any registered size distribution) and the algorithm
 ``[models] relaxation`` (``relocation`` by default). Only what ``outputs.variables`` asks for is
@@ -31,8 +33,8 @@ from solderpaste.studies.scene import Scene
 from solderpaste.studies.sweep import map_points
 
 __all__ = ["PackingConvergence", "PackingStudy", "PackingSweep", "convergence_verdict",
-           "joined_advice", "pack_point", "warn_starts", "warn_undefined",
-           "warn_unconverged"]
+           "joined_advice", "pack_point", "tolerance_reference", "warn_starts",
+           "warn_undefined", "warn_unconverged"]
 
 AXES = ("x", "y", "z")
 
@@ -742,6 +744,144 @@ class PackingSweep(Study):
 
 
 # -- convergence: error against run time------------------------------------------------------------
+#: Exponents p the limit fit rho(tol) = rho_inf + c tol^p may take (see tolerance_reference).
+LIMIT_EXPONENTS = (0.1, 4.0)
+#: The fit is refused where its residuals exceed the scatter of one packing (chi-square per
+#: degree of freedom beyond this quantile).
+LIMIT_FIT_QUANTILE = 0.99
+
+
+def _power_fit(t, y):
+    """Least squares ``y = a + b (t / t.max())^p`` with ``p`` in :data:`LIMIT_EXPONENTS`
+    (``a``, ``b`` linear for each ``p``; ``p`` on a grid, then refined): ``(a, b, p, ssr)``."""
+    import numpy as np
+    from scipy.optimize import minimize_scalar
+
+    s = t / t.max()
+
+    def fit(p):
+        design = np.column_stack([np.ones_like(s), s ** p])
+        coef = np.linalg.lstsq(design, y, rcond=None)[0]
+        r = y - design @ coef
+        return float(r @ r), coef
+
+    grid = np.geomspace(*LIMIT_EXPONENTS, 200)
+    ssr = np.array([fit(p)[0] for p in grid])
+    k = int(np.argmin(ssr))
+    p = float(grid[k])
+    lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
+    found = minimize_scalar(lambda q: fit(q)[0], bounds=(lo, hi), method="bounded",
+                            options={"xatol": 1e-8 * hi})
+    if found.fun < ssr[k]:
+        p = float(found.x)
+    q, (a, b) = fit(p)
+    return float(a), float(b), p, q
+
+
+def tolerance_reference(values, converged, tolerances):
+    """The tolerance-0 limit of a statistic, per seed, with its uncertainty.
+
+    The limit is what the error from the tolerance is measured against. The same initial
+    packing relaxed to several tolerances gives the statistic ``y(tol, seed)``. Where at
+    least three tolerances have every seed converged, the seed mean over those tolerances is
+    fitted by ``y(tol) = y_inf + c tol^p`` (least squares, p in :data:`LIMIT_EXPONENTS`). The
+    fit is sound when p lies inside its bounds and, with residual degrees of freedom and two
+    or more seeds, the residuals are no larger than the scatter of one packing allows (their
+    chi-square below its :data:`LIMIT_FIT_QUANTILE` quantile). Then each seed's reference is its
+    value at the tightest such tolerance minus the fitted tail ``c tol^p`` there. Otherwise
+    nothing is extrapolated and the reference is each seed's value at the tightest tolerance
+    given, so that the error there is 0 by construction.
+
+    The relaxation is chaotic: the same packing relaxed to a slightly different tolerance
+    ends a little denser or looser. That scatter of one packing's statistic between
+    tolerances (the seed x tolerance interaction of a two-way layout; with one seed the fit's
+    residuals) is the floor below which no tolerance error can be resolved, and it is part
+    of the reference's uncertainty. The uncertainty is the square root of the sum of the
+    squares of that floor and of the extrapolated tail's own standard error (the fit's
+    covariance, scaled by the larger of the floor over sqrt(seeds) and the residual scatter).
+    Where nothing is extrapolated, the last seed-mean step between the two tightest
+    tolerances replaces the tail's standard error: the statistic may still move by as much
+    below the tightest tolerance (an estimate, not a bound); with one seed and no fit the
+    floor is unknown and the step alone is given, and with one tolerance nothing (NaN).
+
+    Parameters
+    ----------
+    values, converged : array_like, shape (..., K, S)
+        The statistic and whether each relaxation converged (1/0), for ``K`` tolerances
+        (loosest first) and ``S`` seeds; NaN values count as not converged.
+    tolerances : array_like, shape (K,)
+        The tolerances, falling.
+
+    Returns
+    -------
+    reference : ndarray, shape (..., S)
+        Each seed's estimated limit (units of ``values``).
+    uncertainty : ndarray, shape (...)
+        Standard uncertainty of one seed's reference (NaN where it cannot be estimated).
+    exponent : ndarray, shape (...)
+        The fitted ``p``, NaN where nothing was extrapolated.
+    """
+    import numpy as np
+    from scipy.stats import chi2
+
+    y = np.asarray(values, dtype=float)
+    done = np.asarray(converged, dtype=float) == 1
+    t = np.asarray(tolerances, dtype=float)
+    *lead, n_tol, n_seeds = y.shape
+    reference = np.empty((*lead, n_seeds))
+    uncertainty = np.full(tuple(lead), np.nan)
+    exponent = np.full(tuple(lead), np.nan)
+    for idx in np.ndindex(*lead):
+        yi = y[idx]
+        reference[idx] = yi[-1]
+        ok = np.all(done[idx] & np.isfinite(yi), axis=1)
+        yk, tk = yi[ok], t[ok]
+        k = yk.shape[0]
+        floor = math.nan
+        if k >= 2 and n_seeds >= 2:
+            inter = yk - yk.mean(axis=1, keepdims=True) - yk.mean(axis=0) + yk.mean()
+            floor = math.sqrt(float(np.sum(inter ** 2)) / ((k - 1) * (n_seeds - 1)))
+        if k >= 3:
+            a, b, p, ssr = _power_fit(tk, yk.mean(axis=1))
+            dof = k - 3
+            residual = math.sqrt(ssr / dof) if dof else math.nan
+            if n_seeds == 1:
+                floor = residual
+            noise = max((v for v in (floor / math.sqrt(n_seeds), residual)
+                         if math.isfinite(v)), default=math.nan)
+            inside = LIMIT_EXPONENTS[0] * 1.01 < p < LIMIT_EXPONENTS[1] / 1.01
+            # residuals against the scatter of a seed mean (testable with seeds and dof); the
+            # fit itself resolves p to about 1e-8, so no scatter reads as less than 1e-9
+            scatter = max(floor / math.sqrt(n_seeds), 1e-9 * float(np.max(np.abs(yk))))
+            fits = not (dof and n_seeds > 1 and math.isfinite(floor)) or \
+                ssr <= scatter ** 2 * chi2.ppf(LIMIT_FIT_QUANTILE, dof)
+            if inside and fits:
+                s = tk / tk.max()
+                jac = np.column_stack([np.ones_like(s), s ** p, b * s ** p * np.log(s)])
+                anchor = s[-1]
+                tail = b * anchor ** p
+                grad = np.array([0.0, anchor ** p, b * anchor ** p * math.log(anchor)])
+                try:
+                    cov = np.linalg.inv(jac.T @ jac) * noise ** 2
+                    tail_var = float(grad @ cov @ grad)
+                except np.linalg.LinAlgError:
+                    tail_var = math.nan
+                reference[idx] = yk[-1] - tail
+                uncertainty[idx] = math.sqrt(floor ** 2 + tail_var)
+                exponent[idx] = p
+                continue
+        finite = np.all(np.isfinite(yi), axis=1)
+        if not math.isfinite(floor) and n_seeds >= 2 and finite.sum() >= 2:
+            yf = yi[finite]  # converged or not: the scatter between the tolerances given
+            inter = yf - yf.mean(axis=1, keepdims=True) - yf.mean(axis=0) + yf.mean()
+            floor = math.sqrt(float(np.sum(inter ** 2)) / ((yf.shape[0] - 1) * (n_seeds - 1)))
+        if n_tol >= 2:
+            step = float(abs(np.mean(yi[-1]) - np.mean(yi[-2])))  # NaN if either is
+            # one seed and no fit: the floor is unknown, the step alone is said
+            uncertainty[idx] = math.hypot(floor if math.isfinite(floor) else 0.0, step)
+    return reference, uncertainty, exponent
+
+
 def convergence_point(dist, relax, n_particles: int, tolerances, settings, wanted, *,
                       seed=None) -> list[dict[str, Any]]:
     """One (N, seed) point of ``packing-convergence``: the same initial packing relaxed to each
@@ -766,10 +906,16 @@ class PackingConvergence(Study):
     the wall time of each: error against run time.
 
     For each particle number and seed the same initial packing is relaxed to every
-    tolerance. The tolerance error of a result is its difference from the result at the
-    tightest tolerance (same N, same seed); the statistical error is the standard error over
+    tolerance. The tolerance error of a result is its distance from the estimated limit of
+    zero tolerance, same N and seed (``density_reference``, ``contact_number_reference``:
+    see :func:`tolerance_reference`): extrapolated by ``rho(tol) = rho_inf + c tol^p`` where
+    three or more converged tolerances allow a sound fit (``*_reference_exponent`` is then
+    p), else the result at the tightest tolerance (the exponent is NaN, and the error there
+    is 0 by construction). Each reference has its uncertainty (``*_reference_uncertainty``),
+    which includes the chaotic scatter of one packing between tolerances: the floor below
+    which no tolerance error is resolved. The statistical error is the standard error over
     the seeds; the particle-number error is the difference of the seed-mean from that of the
-    largest N (the finite-size effect of Figure 5.16).
+    largest N (the finite-size effect of Figure 5.16), 0 there by construction.
     """
 
     name = "packing-convergence"
@@ -790,17 +936,44 @@ class PackingConvergence(Study):
         _o("relaxation_time", "s", "wall-clock time of the relaxation alone", ""),
         _O_SWEEPS, _O_ERR, _O_CONV,
         _o("density_tolerance_error", "1", "packing density error from the tolerance",
-           "|rho - rho at the tightest tolerance|, same N and seed"),
+           "|rho - density_reference|, same N and seed: against the extrapolated limit of "
+           "zero tolerance where density_reference_exponent is finite, else against rho at "
+           "the tightest tolerance (then 0 there by construction); uncertain by "
+           "density_reference_uncertainty"),
         _o("contact_number_tolerance_error", "1", "contact number error from the tolerance",
-           "|z - z at the tightest tolerance|, same N and seed"),
+           "|z - contact_number_reference|, same N and seed (as density_tolerance_error)"),
+        _o("density_reference", "1", "packing density limit of zero tolerance",
+           "per N and seed: rho at the tightest converged tolerance minus the tail "
+           "c tol^p of the fit rho(tol) = rho_inf + c tol^p to the seed mean, where three or "
+           "more converged tolerances give a sound fit; else rho at the tightest tolerance"),
+        _o("density_reference_uncertainty", "1", "standard uncertainty of density_reference",
+           "root sum of squares of one packing's scatter between tolerances (the floor of "
+           "what can be resolved) and of the fitted tail's standard error, or, where nothing "
+           "was extrapolated, of the seed mean's last step between the two tightest "
+           "tolerances"),
+        _o("density_reference_exponent", "1", "exponent p of the density's limit fit",
+           "NaN where nothing was extrapolated (fewer than three converged tolerances, or a "
+           "fit refused: p at its bounds, or residuals beyond one packing's scatter)"),
+        _o("contact_number_reference", "1", "contact number limit of zero tolerance",
+           "as density_reference, for the mean contact number"),
+        _o("contact_number_reference_uncertainty", "1",
+           "standard uncertainty of contact_number_reference",
+           "as density_reference_uncertainty"),
+        _o("contact_number_reference_exponent", "1",
+           "exponent p of the contact number's limit fit", "as density_reference_exponent"),
         _o("density_standard_error", "1", "standard error of the packing density over seeds",
            ""),
         _o("density_number_error", "1", "packing density difference from the largest N",
-           "|mean over seeds of rho - that at the largest n_particles| (finite-size effect)"),
+           "|mean over seeds of rho - that at the largest n_particles| (finite-size effect); "
+           "0 at the largest N by construction, uncertain by the density_standard_error of "
+           "both"),
     )
     default_outputs = ("packing_density", "contact_number", "wall_time", "sweeps",
                        "final_mean_overlap", "density_tolerance_error",
-                       "contact_number_tolerance_error", "density_standard_error",
+                       "contact_number_tolerance_error", "density_reference",
+                       "density_reference_uncertainty", "density_reference_exponent",
+                       "contact_number_reference", "contact_number_reference_uncertainty",
+                       "contact_number_reference_exponent", "density_standard_error",
                        "density_number_error")
     plots = {
         "convergence": "solderpaste.plot.packing:plot_convergence",
@@ -817,8 +990,9 @@ class PackingConvergence(Study):
         check_packing_size(n_values)
         tolerances = sorted(scene.values("tolerance"), reverse=True)
         n_seeds = scene.parameters["seeds"]
-        need_contacts = any(scene.wants(v) for v in ("contact_number",
-                                                     "contact_number_tolerance_error"))
+        need_contacts = any(scene.wants(v) for v in (
+            "contact_number", "contact_number_tolerance_error", "contact_number_reference",
+            "contact_number_reference_uncertainty", "contact_number_reference_exponent"))
         wanted = ("contact_number",) if need_contacts else ()
         tasks = [(dist, relax, n, tolerances, settings, wanted)
                  for n in n_values for _ in range(n_seeds)]
@@ -838,18 +1012,22 @@ class PackingConvergence(Study):
                 for key in keys:
                     arr[key][ni, ti, k] = row[key]
         rho, z = arr["packing_density"], arr["contact_number"]
-        derived = {
-            "density_tolerance_error": np.abs(rho - rho[:, -1:, :]),
-            "contact_number_tolerance_error": np.abs(z - z[:, -1:, :]),
-        }
         dims = ("n_particles", "tolerance", "seed")
         data: dict[str, Any] = {}
         for key in keys:
             if scene.wants(key):
                 data[key] = (dims, arr[key], _attrs_of(self.output(key)))
-        for key, value in derived.items():
-            if scene.wants(key):
-                data[key] = (dims, value, _attrs_of(self.output(key)))
+        for values, stem in ((rho, "density"), (z, "contact_number")):
+            names = [f"{stem}_tolerance_error", f"{stem}_reference",
+                     f"{stem}_reference_uncertainty", f"{stem}_reference_exponent"]
+            if not any(scene.wants(v) for v in names):
+                continue
+            ref, unc, power = tolerance_reference(values, arr["converged"], tolerances)
+            for name, dim, value in zip(names, (dims, ("n_particles", "seed"),
+                                                ("n_particles",), ("n_particles",)),
+                                        (np.abs(values - ref[:, None, :]), ref, unc, power)):
+                if scene.wants(name):
+                    data[name] = (dim, value, _attrs_of(self.output(name)))
         if scene.wants("density_standard_error"):
             se = (np.std(rho, axis=2, ddof=1) / math.sqrt(n_seeds) if n_seeds > 1
                   else np.full(shape[:2], np.nan))

@@ -6,9 +6,14 @@ particle number, every algorithm of ``[models] relaxation`` (by default the thes
 every tolerance of ``tolerance``; the Dataset holds, per powder, algorithm, tolerance and seed,
 the packing density (5.22), the mean contact number (gap below ``contact_gap`` radii, 5.4.1 B),
 the overlap left (mean and largest relative overlap of the final packing), the sweeps and the
-wall time. The error against run time is the density's difference from its value at the
-tightest tolerance, same algorithm and seed (``density_tolerance_error``), plotted against the
-wall time.
+wall time. The error against run time is the density's distance from its estimated limit of
+zero tolerance, same powder, algorithm and seed (``density_tolerance_error``), plotted against
+the wall time. The limit (``density_reference``) is extrapolated by
+``rho(tol) = rho_inf + c tol^p`` where three or more converged tolerances allow a sound fit
+(``density_reference_exponent`` is then p), else it is the density at the tightest
+tolerance, where the error is then 0 by construction; ``density_reference_uncertainty`` is
+its uncertainty, which includes the chaotic scatter of one packing between tolerances, the
+floor of what can be resolved (:func:`solderpaste.studies.packing.tolerance_reference`).
 
 The tolerance means what each algorithm's stopping rule makes of it: the thesis' mean relative
 overlap for ``relocation``, the largest relative overlap for ``clarke-wiley``, the relative gap
@@ -86,7 +91,8 @@ class RelaxationComparison(Study):
         Parameter("n_particles", 300, "1", "number of particles", kind="int", low=2,
                   high=10 ** 8),
         Parameter("tolerance", [1e-2, 1e-3], "1", "overlap tolerances (each algorithm's own "
-                  "stopping rule; the tightest is the reference of the tolerance error)",
+                  "stopping rule; three or more let the tolerance error be measured against "
+                  "an extrapolated limit, else against the tightest)",
                   low=0.0, high=1.0, low_inclusive=False),
         Parameter("seeds", 2, "1", "independent initial packings (a seed dimension)",
                   kind="int", low=1, high=10 ** 4),
@@ -117,7 +123,22 @@ class RelaxationComparison(Study):
         _o("converged", "1", "whether the relaxation converged",
            "1 if its stopping rule was met, 0 if max_sweeps stopped it"),
         _o("density_tolerance_error", "1", "packing density error from the tolerance",
-           "|rho - rho at the tightest tolerance|, same powder, algorithm and seed"),
+           "|rho - density_reference|, same powder, algorithm and seed: against the "
+           "extrapolated limit of zero tolerance where density_reference_exponent is finite, "
+           "else against rho at the tightest tolerance (then 0 there by construction); "
+           "uncertain by density_reference_uncertainty"),
+        _o("density_reference", "1", "packing density limit of zero tolerance",
+           "per powder, algorithm and seed: rho at the tightest converged tolerance minus the "
+           "tail c tol^p of the fit rho(tol) = rho_inf + c tol^p to the seed mean, where three "
+           "or more converged tolerances give a sound fit; else rho at the tightest tolerance"),
+        _o("density_reference_uncertainty", "1", "standard uncertainty of density_reference",
+           "root sum of squares of one packing's scatter between tolerances (the floor of "
+           "what can be resolved) and of the fitted tail's standard error, or, where nothing "
+           "was extrapolated, of the seed mean's last step between the two tightest "
+           "tolerances"),
+        _o("density_reference_exponent", "1", "exponent p of the density's limit fit",
+           "NaN where nothing was extrapolated (fewer than three converged tolerances, or a "
+           "fit refused: p at its bounds, or residuals beyond one packing's scatter)"),
         _o("density_mean", "1", "packing density, mean over seeds", ""),
         _o("density_std", "1", "packing density, standard deviation over seeds",
            "sample standard deviation (ddof 1); NaN for one seed"),
@@ -176,9 +197,16 @@ class RelaxationComparison(Study):
 
         data: dict[str, Any] = {k: (dims, arr[k], attrs(k)) for k in _SCALARS
                                 if scene.wants(k)}
-        if scene.wants("density_tolerance_error"):
-            data["density_tolerance_error"] = (dims, np.abs(rho - rho[:, :, -1:, :]),
-                                               attrs("density_tolerance_error"))
+        names = ("density_tolerance_error", "density_reference",
+                 "density_reference_uncertainty", "density_reference_exponent")
+        if any(scene.wants(v) for v in names):
+            from solderpaste.studies.packing import tolerance_reference
+
+            ref, unc, power = tolerance_reference(rho, arr["converged"], tolerances)
+            for name, dim, value in zip(names, (dims, dims[:2] + dims[3:], dims[:2], dims[:2]),
+                                        (np.abs(rho - ref[:, :, None, :]), ref, unc, power)):
+                if scene.wants(name):
+                    data[name] = (dim, value, attrs(name))
         if scene.wants("density_mean"):
             data["density_mean"] = (dims[:3], rho.mean(axis=3), attrs("density_mean"))
         if scene.wants("density_std"):

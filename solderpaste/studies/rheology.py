@@ -375,7 +375,8 @@ class SuperposedShear(Study):
     name = "superposed-shear"
     summary = "Mean stress of steady + oscillatory shear against the steady stress (Figure 3.9)"
     title = "Superposed steady and oscillatory shear (Jomha et al., thesis Figure 3.9)"
-    model_slots = (ModelSlot("flow-curve", many=True, required=True, default=("casson",),
+    model_slots = (ModelSlot("flow-curve", swept_dimensions=False,
+                             many=True, required=True, default=("casson",),
                              description="the flow curves to shear"),)
     model_options = (_LABEL,)
     parameters = (
@@ -476,9 +477,15 @@ def _work_precision_point(name: str, params: dict[str, Any], steady_rate: float,
                           rate_amplitude: float, orders, tolerances, grading: float,
                           repeats: int, *, seed=None):
     from solderpaste.core.registry import get_registry
-    from solderpaste.rheology.superposed import work_precision
+    from solderpaste.rheology.superposed import mean_stress, work_precision
 
     curve = get_registry().load("flow-curve", name, **params)
+    # One untimed Gauss-Legendre evaluation first: the first in a process builds the rule
+    # (3.2 ms against 0.33 ms for the same call again), which the first order's wall time
+    # would otherwise carry when repeats is 1. (quad is warmed by work_precision's untimed
+    # reference, which imports scipy.integrate.)
+    mean_stress(curve, steady_rate, rate_amplitude, method="gauss-legendre",
+                order=min(orders), grading=grading)
     start = time.perf_counter()
     ds = work_precision(curve, steady_rate, rate_amplitude, orders=orders,
                         tolerances=tolerances, grading=grading, repeats=repeats)
@@ -674,7 +681,7 @@ class FlowCurveFit(Study):
     name = "flow-curve-fit"
     summary = "Least-squares fits of flow curves to (shear rate, shear stress) data"
     title = "Flow curves fitted to a measured flow curve"
-    model_slots = (ModelSlot("flow-curve", many=True, required=True,
+    model_slots = (ModelSlot("flow-curve", swept_dimensions=False, many=True, required=True,
                              default=("casson", "herschel-bulkley"),
                              description="the flow curves to fit"),)
     model_options = (_LABEL, Parameter("free", None, "", "the parameters to fit (default: the "

@@ -350,7 +350,7 @@ def _parse_value_unchecked(value: Any, spec: Parameter, owner: str, *, sweepable
     if isinstance(value, dict):
         if not sweepable:
             raise SceneError(f"{owner}: parameter {spec.name!r} cannot be swept; give one value.")
-        return _sweep(_grid(value, spec, owner), value, spec, owner)
+        return _sweep(_grid_array(value, spec, owner), value, spec, owner)
     if isinstance(value, list) and not list_kind:
         if not sweepable:
             raise SceneError(f"{owner}: parameter {spec.name!r} cannot be swept; give one value.")
@@ -364,7 +364,7 @@ def _parse_value_unchecked(value: Any, spec: Parameter, owner: str, *, sweepable
     return spec.validate(value, owner)
 
 
-def _sweep(given: list[Any], spec_form: Any, spec: Parameter, owner: str) -> Sweep:
+def _sweep(given: Any, spec_form: Any, spec: Parameter, owner: str) -> Sweep:
     """A :class:`Sweep` of the values ``given`` (the scene's list, or a grid's values), each
     validated (so converted to SI units), refused if two of them are the same value.
 
@@ -372,12 +372,15 @@ def _sweep(given: list[Any], spec_form: Any, spec: Parameter, owner: str) -> Swe
     computed, but only one can be selected by its value, and the results collide. ``"1 um"``
     and ``1e-6`` are the same value, as are ``0.0`` and ``-0.0``.
     """
-    values = tuple(spec.validate(v, owner) for v in given)
-    first: dict[Any, int] = {}
-    for i, v in enumerate(values):
-        j = first.setdefault(v, i)
-        if j == i:
-            continue
+    if isinstance(spec_form, dict):  # a grid: numpy's float array, checked as a whole
+        values = spec.validate_many(given, owner)
+        repeat = _first_repeat(given)  # the validated values are these floats, or equal ints
+        pairs = [] if repeat is None else [repeat]
+    else:
+        values = tuple(spec.validate(v, owner) for v in given)
+        pairs = _repeats(values)
+    for j, i in pairs:
+        v = values[i]
         shown = repr(values[j]) if isinstance(v, str) else _fmt(values[j])
         if spec.units not in ("", "1") and spec.kind in ("float", "floats", "int"):
             shown += f" {spec.units}"
@@ -394,11 +397,45 @@ def _sweep(given: list[Any], spec_form: Any, spec: Parameter, owner: str) -> Swe
     return Sweep(values, spec_form)
 
 
+def _repeats(values: tuple[Any, ...]):
+    """``(j, i)`` for the first value ``i`` that repeats an earlier one, ``j`` (at most one)."""
+    first: dict[Any, int] = {}
+    for i, v in enumerate(values):
+        j = first.setdefault(v, i)
+        if j != i:
+            return [(j, i)]
+    return []
+
+
+def _first_repeat(values) -> tuple[int, int] | None:
+    """:func:`_repeats` of a float array, with numpy: ``(j, i)`` for the smallest ``i`` whose
+    value an earlier point ``j`` (the first with that value) has, or None. ``0.0`` and
+    ``-0.0`` are the same value, as they are for a dict."""
+    import numpy as np
+
+    arr = np.asarray(values, dtype=float)
+    if arr.size < 2:
+        return None
+    order = np.argsort(arr, kind="stable")  # equal values keep their order: first one first
+    same = arr[order[1:]] == arr[order[:-1]]
+    if not same.any():
+        return None
+    i = int(order[1:][same].min())
+    j = int(np.flatnonzero(arr == arr[i])[0])
+    return j, i
+
+
 def _fmt_grid(table: dict[str, Any]) -> str:
     return "{" + ", ".join(f"{k} = {v!r}" for k, v in table.items()) + "}"
 
 
 def _grid(table: dict[str, Any], spec: Parameter, owner: str) -> list[float]:
+    """The values of a ``{start, stop, num}`` grid (Python floats)."""
+    return _grid_array(table, spec, owner).tolist()
+
+
+def _grid_array(table: dict[str, Any], spec: Parameter, owner: str):
+    """The values of a ``{start, stop, num}`` grid, as a float64 numpy array."""
     allowed = ("start", "stop", "num", "spacing")
     for key in table:
         if key not in allowed:
@@ -445,7 +482,7 @@ def _grid(table: dict[str, Any], spec: Parameter, owner: str) -> list[float]:
             t = np.linspace(0.0, 1.0, num)
             values = np.clip((1.0 - t) * start + t * stop, min(start, stop), max(start, stop))
             values[0], values[-1] = start, (stop if num > 1 else start)
-    return [float(v) for v in values]
+    return values
 
 
 def _parse_parameters(table: Any, study: type, where: str) -> dict[str, Any]:

@@ -679,6 +679,8 @@ def _accuracy_point(name: str, params: dict[str, Any], dt: float, positions, t0:
     from solderpaste.core.registry import get_registry
 
     law = get_registry().load("motion", name, **params)
+    # untimed: the first call loads what the law's evaluation needs (see the exact one in run)
+    _sampled_events(law, positions, t0, min(t1, t0 + 2.0 * dt), dt)
     best = math.inf
     for _ in range(repeats):
         start = time.perf_counter()
@@ -767,6 +769,10 @@ class StrokeEventAccuracy(Study):
             if (t1 - t0) / dt > 5e7:
                 raise SceneError(f"{self.name}: time_step = {dt:g} s over {t1 - t0:g} s asks for "
                                  "more than 5e7 samples; use a larger step or a shorter stroke.")
+        # One untimed analysis first: the first in a process loads the stroke analysis
+        # (14-29 ms against 0.8-1.8 ms for the same analysis again), which exact_wall_time
+        # would otherwise charge to the exact method when repeats is 1.
+        _exact_events(law, positions, t0, t1)
         best = math.inf
         for _ in range(p["repeats"]):
             start = time.perf_counter()

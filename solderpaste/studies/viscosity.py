@@ -470,6 +470,10 @@ def _work_precision_point(params: dict[str, Any], n: float, rtol: float, phi, ph
     ref_name, ref_params = _closed_form_for(n, model.intrinsic_viscosity)
     reference = reg.load("viscosity", ref_name, **ref_params)
     phi = np.asarray(phi, dtype=float)
+    # One untimed evaluation first: the first call in a process imports scipy.integrate and
+    # builds the integrator (0.6-1.6 s against 1-10 ms), which ``wall_time`` would otherwise
+    # charge to the first timed point when ``repeats`` is 1.
+    model.log_relative_viscosity(phi[:1], phi_m)
     best = np.inf
     for _ in range(repeats):
         start = time.perf_counter()
