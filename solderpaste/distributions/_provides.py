@@ -24,4 +24,7 @@ PROVIDES = [
     Provides("study", "size-distribution",
              "solderpaste.studies.distributions:SizeDistributionStudy",
              "pdf, cdf, quantiles, moments, powder type and a sampled histogram (Figs 5.10, 5.11)"),
+    Provides("study", "distribution-work-precision",
+             "solderpaste.studies.distributions:DistributionWorkPrecision",
+             "error against run time of moments, quantiles and sampling, against mpmath"),
 ]

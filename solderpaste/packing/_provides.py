@@ -18,4 +18,7 @@ PROVIDES = [
              "(Figures 5.16, 5.18, 5.19)"),
     Provides("study", "packing-convergence", _S + "PackingConvergence",
              "Density and contact number against the overlap tolerance and N, with wall time"),
+    Provides("study", "gamba-estimate", "solderpaste.studies.gamba:GambaEstimate",
+             "Gamba's analytical packing densities (5.2)-(5.4) by cubature, with error "
+             "against run time"),
 ]

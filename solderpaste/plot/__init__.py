@@ -50,6 +50,10 @@ PLOT_VARIABLES: dict[str, tuple[tuple[str, ...], ...]] = {
         "probability_density", "expected_bin_density", "sample_density", "component_density"),
     "solderpaste.plot.distributions:plot_size_cumulative": _one_of(
         "cumulative_probability", "quantile_radius"),
+    "solderpaste.plot.distributions_quality:plot_distribution_work_precision": (
+        ("moment_relative_error", "moment_wall_time"),
+        ("quantile_relative_error", "quantile_wall_time"),
+        ("ks_distance", "sampling_wall_time")),
     # hydrodynamics
     "solderpaste.plot.hydrodynamics:plot_lubrication_accuracy": _one_of(
         "squeeze_relative_error", "shear_relative_error"),
@@ -84,9 +88,12 @@ PLOT_VARIABLES: dict[str, tuple[tuple[str, ...], ...]] = {
     "solderpaste.plot.packing:plot_sweep_contact_number": _all_of("contact_number"),
     "solderpaste.plot.packing:plot_density_vs_number": _all_of("packing_density"),
     "solderpaste.plot.packing:plot_sweep_contact_histogram": _all_of("contact_frequency"),
-    "solderpaste.plot.packing:plot_convergence": _all_of("density_tolerance_error",
-                                                         "wall_time"),
+    "solderpaste.plot.packing:plot_convergence": _all_of(
+        "density_tolerance_error", "density_reference_uncertainty", "wall_time"),
     "solderpaste.plot.packing:plot_convergence_vs_number": _all_of("packing_density"),
+    "solderpaste.plot.gamba:plot_work_precision": (
+        ("gauss_legendre_error", "gauss_legendre_wall_time"),
+        ("quadpack_error", "quadpack_wall_time"), ("genz_malik_error", "genz_malik_wall_time")),
     # pair forces
     "solderpaste.plot.pair_forces:plot_forces_by_class": _all_of(
         "class_mean_force_along", "class_mean_force_across"),
@@ -95,7 +102,7 @@ PLOT_VARIABLES: dict[str, tuple[tuple[str, ...], ...]] = {
     "solderpaste.plot.relaxation_comparison:plot_comparison": _all_of(
         "packing_density", "wall_time"),
     "solderpaste.plot.relaxation_comparison:plot_error_vs_time": _all_of(
-        "density_tolerance_error", "wall_time"),
+        "density_tolerance_error", "density_reference_uncertainty", "wall_time"),
     # rheology
     "solderpaste.plot.rheology:plot_oscillatory_moduli": _one_of(
         "storage_modulus", "loss_modulus", "complex_viscosity_modulus", "dynamic_viscosity",
