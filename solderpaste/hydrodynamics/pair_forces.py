@@ -107,8 +107,8 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = [
     "GapBelowFloorWarning", "NeighbourPairs", "PairForces", "UndefinedForceWarning", "WALLS",
-    "WALL_NAMES", "neighbour_pairs", "neighbour_pairs_reference", "pair_forces",
-    "relative_velocity", "size_class_statistics",
+    "WALL_NAMES", "neighbour_pairs", "neighbour_pairs_reference", "oriented_radii",
+    "pair_forces", "pair_velocities", "relative_velocity", "size_class_statistics",
 ]
 
 #: What to do with the walls of a walled box.
@@ -462,6 +462,40 @@ def _wall_velocity(state, pairs, wall, rate, where):
     return u
 
 
+def pair_velocities(state: PackingState, pairs: NeighbourPairs, shear_rate: float, *,
+                    where: str = "pair_velocities"):
+    """The relative velocities [m/s] of every pair in the affine shear ``u = shear_rate y x``:
+    ``(normal, tangential)``, the component along the line of centres (shape ``(P,)``) and
+    the rest (``(P, 3)``). A particle pair moves apart by :func:`relative_velocity`; a wall
+    pair's particle moves relative to its wall, which moves with the flow at its own plane
+    (the module's Walls). What :func:`pair_forces` gives each pair.
+    """
+    import numpy as np
+
+    if not pairs.n_pairs:
+        return np.zeros(0), np.zeros((0, 3))
+    normal, tangential = relative_velocity(pairs.separation, shear_rate)
+    wall = pairs.is_wall
+    if wall.any():
+        u = _wall_velocity(state, pairs, wall, shear_rate, where)
+        n = pairs.separation[wall] / np.linalg.norm(pairs.separation[wall], axis=1)[:, None]
+        normal[wall] = np.einsum("ij,ij->i", u, n)
+        tangential[wall] = u - normal[wall][:, None] * n
+    return normal, tangential
+
+
+def oriented_radii(radius_1, radius_2, model: PairResistance):
+    """The radii ``(a1, a2)`` [m] of particle pairs as :func:`pair_forces` gives them to
+    ``model``: turned round (``a1 <-> a2``) where only ``a1/a2``, not ``a2/a1``, is in the
+    model's size-ratio range (``U_par`` and ``|U_perp|`` are the same seen from sphere 2, and
+    ``F1 = -F2`` keeps both signs: the module's docstring)."""
+    import numpy as np
+
+    a1, a2 = np.asarray(radius_1, dtype=float), np.asarray(radius_2, dtype=float)
+    turn = ~model._valid_size_ratio(a2 / a1) & model._valid_size_ratio(a1 / a2)
+    return np.where(turn, a2, a1), np.where(turn, a1, a2)
+
+
 def pair_forces(state: PackingState, model: PairResistance | str, *, shear_rate: float,
                 viscosity: float, max_gap: float = DEFAULT_MAX_GAP, walls: str = "exclude",
                 wall_model: PairResistance | str = "sphere-wall",
@@ -542,15 +576,9 @@ def pair_forces(state: PackingState, model: PairResistance | str, *, shear_rate:
             f"= {float(pairs.gap[bad])!r} m; {int((pairs.gap <= 0).sum())} of {pairs.n_pairs} "
             "pairs touch or overlap (gap <= 0), which no lubrication film allows: relax the "
             "packing further or disperse it to a lower solid fraction.")
-    normal, tangential = relative_velocity(pairs.separation, rate) if pairs.n_pairs else (
-        np.zeros(0), np.zeros((0, 3)))
+    # A wall moves with the flow at its own plane (the module's Walls), not at rest.
+    normal, tangential = pair_velocities(state, pairs, rate, where=where)
     wall = pairs.is_wall
-    if wall.any():
-        # A wall moves with the flow at its own plane (the module's Walls), not at rest.
-        u = _wall_velocity(state, pairs, wall, rate, where)
-        n = pairs.separation[wall] / np.linalg.norm(pairs.separation[wall], axis=1)[:, None]
-        normal[wall] = np.einsum("ij,ij->i", u, n)
-        tangential[wall] = u - normal[wall][:, None] * n
     speed = np.sqrt(np.einsum("ij,ij->i", tangential, tangential))
     along = np.full(pairs.n_pairs, np.nan)
     across = np.full(pairs.n_pairs, np.nan)
@@ -562,10 +590,8 @@ def pair_forces(state: PackingState, model: PairResistance | str, *, shear_rate:
             continue
         a1, a2, d = pairs.radius_1[mask], pairs.radius_2[mask], pairs.gap[mask]
         if mask is models[0][0]:
-            # Turn a pair round where only 1/lam is in the model's range: U_par and |U_perp|
-            # are the same seen from sphere 2, and F1 = -F2 keeps both signs (module doc).
-            turn = ~m._valid_size_ratio(a2 / a1) & m._valid_size_ratio(a1 / a2)
-            a1, a2 = np.where(turn, a2, a1), np.where(turn, a1, a2)
+            # Turn a pair round where only 1/lam is in the model's range.
+            a1, a2 = oriented_radii(a1, a2, m)
         lam[mask] = a2 / a1
         xi = pairs.scaled_gap[mask]
         below[mask] = xi < m.params.get("min_gap", 0.0)

@@ -93,36 +93,15 @@ _PASTE_OUTPUTS = frozenset({"solid_fraction_achieved"}) | _PAIR_OUTPUTS
 
 
 def _size_ratio(p, particle, model):
-    """The size ratio ``lam`` the model is given for each pair, as
-    :func:`~solderpaste.hydrodynamics.pair_forces.pair_forces` turns the pairs round
-    (``a2/a1``, or ``a1/a2`` where only that is in the model's range; ``inf`` for a wall),
-    for the declared ranges when the forces are not evaluated."""
-    import numpy as np
+    """The size ratio ``lam`` the model is given for each pair (``inf`` for a wall), as
+    :func:`~solderpaste.hydrodynamics.pair_forces.pair_forces` turns the pairs round, for the
+    declared ranges when the forces are not evaluated."""
+    from solderpaste.hydrodynamics.pair_forces import oriented_radii
 
     lam = p.radius_2 / p.radius_1
-    a1, a2 = p.radius_1[particle], p.radius_2[particle]
-    turn = ~model._valid_size_ratio(a2 / a1) & model._valid_size_ratio(a1 / a2)
-    lam[particle] = np.where(turn, a1, a2) / np.where(turn, a2, a1)
+    a1, a2 = oriented_radii(p.radius_1[particle], p.radius_2[particle], model)
+    lam[particle] = a2 / a1
     return lam
-
-
-def _velocities(paste, p, wall, rate):
-    """The affine-shear velocities of the pairs (normal, tangential) as
-    :func:`~solderpaste.hydrodynamics.pair_forces.pair_forces` computes them (a wall pair's
-    particle relative to its plate), for when the forces are not evaluated."""
-    import numpy as np
-
-    from solderpaste.hydrodynamics import pair_forces as pf
-
-    if not p.n_pairs:
-        return np.zeros(0), np.zeros((0, 3))
-    normal, tangential = pf.relative_velocity(p.separation, rate)
-    if wall.any():
-        u = pf._wall_velocity(paste, p, wall, rate, "pair_forces")
-        n = p.separation[wall] / np.linalg.norm(p.separation[wall], axis=1)[:, None]
-        normal[wall] = np.einsum("ij,ij->i", u, n)
-        tangential[wall] = u - normal[wall][:, None] * n
-    return normal, tangential
 
 
 def paste_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, Any]],
@@ -265,7 +244,8 @@ def paste_point(dist: tuple[str, dict[str, Any]], relax: tuple[str, dict[str, An
                           "tangential_speed": out.tangential_speed,
                           "force_along": out.force_along, "force_across": out.force_across})
         elif want & _VELOCITY_OUTPUTS:
-            normal, tangential = _velocities(paste, p, wall, settings["shear_rate"])
+            normal, tangential = pf.pair_velocities(paste, p, settings["shear_rate"],
+                                                    where="pair_forces")
             pairs["normal_velocity"] = normal
             pairs["tangential_speed"] = np.sqrt(np.einsum("ij,ij->i", tangential, tangential))
         res["pairs"] = pairs
