@@ -9,21 +9,23 @@ As in ``scipy.stats``, the public methods on the base class validate and broadca
 inputs, wrap xarray objects and handle the edges of the support; a distribution implements
 only small kernels that receive plain float arrays already inside its support:
 
-=====================  ==========================================================  =========
-kernel                 what                                                        required
-=====================  ==========================================================  =========
-``_support()``         ``(low, high)`` [m], ``high`` may be ``inf``                yes
-``_pdf(r)``            density [1/m] for ``low <= r <= high`` (``inf`` at atoms)   yes
-``_cdf(r)``            ``P(R <= r)`` for ``low <= r < high``                       yes
-``_sf(r)``             ``P(R > r)``; default ``1 - _cdf``                          no
-``_ppf(q)``            quantile for ``0 < q < 1``; default: bracketed bisection    no
-``_isf(p)``            quantile ``ppf(1 - p)`` accurate for tiny ``p``             no
-``_partial_moment``    ``∫_0^r s^k f(s) ds`` [m^k]; default: quadrature            no
-``_moment(k)``         ``E[R^k]`` [m^k]; default ``_partial_moment(k, high)``      no
-``_atoms()``           point masses ``(radii, probabilities)``; default none       no
-``_sample(n, rng)``    ``n`` radii; default ``ppf(rng.random(n))``                  no
-``_volume_weighted``   the volume-weighted view; default a generic reweighting     no
-=====================  ==========================================================  =========
+==========================  ==========================================================  =========
+kernel                      what                                                        required
+==========================  ==========================================================  =========
+``_support()``              ``(low, high)`` [m], ``high`` may be ``inf``                yes
+``_pdf(r)``                 density [1/m] for ``low <= r <= high`` (``inf`` at atoms)   yes
+``_cdf(r)``                 ``P(R <= r)`` for ``low <= r < high``                       yes
+``_sf(r)``                  ``P(R > r)``; default ``1 - _cdf``                          no
+``_ppf(q)``                 quantile for ``0 < q < 1``; default: bracketed bisection    no
+``_isf(p)``                 quantile ``ppf(1 - p)`` accurate for tiny ``p``             no
+``_partial_moment``         ``∫_0^r s^k f(s) ds`` [m^k]; default: quadrature            no
+``_upper_partial_moment``   ``∫_r^high s^k f(s) ds`` [m^k]; default ``E[R^k] - ...``  no
+``_weighted_cdf``, ``_sf``  cdf, sf of the ``r^k``-weighted view; default over E[R^k]   no
+``_moment(k)``              ``E[R^k]`` [m^k]; default ``_partial_moment(k, high)``      no
+``_atoms()``                point masses ``(radii, probabilities)``; default none       no
+``_sample(n, rng)``         ``n`` radii; default ``ppf(rng.random(n))``                  no
+``_volume_weighted``        the volume-weighted view; default a generic reweighting     no
+==========================  ==========================================================  =========
 
 The kernels are never given NaN; a NaN they return (a density, a probability, a quantile)
 is refused with a :class:`~solderpaste.core.errors.PluginError` naming the distribution and
@@ -171,13 +173,45 @@ class SizeDistribution(Model):
 
     def _ppf(self, q):
         """Quantile for ``0 < q < 1``: the generalised inverse ``inf{r : F(r) >= q}``,
-        found by bisection between the support's ends (exact to a few ulps)."""
-        return self._invert(q, upper=False)
+        found by bisection between the support's ends (exact to a few ulps): of the cdf for
+        ``q <= 1/2``, of :meth:`_sf` for ``S(r) = 1 - q`` above (``1 - cdf`` would lose the
+        upper tail's digits; ``1 - q`` is exact there)."""
+        return self._invert_either(q)
 
     def _isf(self, p):
         """``ppf(1 - p)`` for ``0 < p < 1``, found from :meth:`_sf` so that tiny ``p`` keep
-        their relative accuracy."""
-        return self._invert(p, upper=True)
+        their relative accuracy (from the cdf, ``F(r) = 1 - p``, for ``p > 1/2``)."""
+        import numpy as np
+
+        p = np.asarray(p, dtype=float)
+        return self._invert_either(1.0 - p, lower_tail=p)
+
+    def _invert_either(self, q, lower_tail=None):
+        """The quantile of ``q`` by bisection of the cdf where ``q <= 1/2`` and of the sf
+        (at ``1 - q``) above; ``lower_tail``, where given, is ``1 - q`` exactly (``isf``'s
+        ``p``) and is inverted with the sf where ``q > 1/2``."""
+        import numpy as np
+
+        q = np.asarray(q, dtype=float)
+        if type(self)._sf is SizeDistribution._sf:
+            # 1 - _cdf: the same comparisons as the cdf's own (1 - F is exact for F >= 1/2)
+            return (self._invert(q, upper=False) if lower_tail is None
+                    else self._invert(lower_tail, upper=True))
+        upper = q > 0.5
+        if lower_tail is None:
+            if not upper.any():
+                return self._invert(q, upper=False)
+            tail = 1.0 - q  # exact for q > 1/2 (Sterbenz)
+        else:
+            tail = np.asarray(lower_tail, dtype=float)
+            # q = 1 - p rounds for p < 1/2: the cdf is inverted only where p > 1/2
+            upper = tail < 0.5
+        out = np.empty(q.shape)
+        if upper.any():
+            out[upper] = self._invert(tail[upper], upper=True)
+        if (~upper).any():
+            out[~upper] = self._invert(q[~upper], upper=False)
+        return out
 
     def _atoms(self):
         """Point masses: ``(radii [m], probabilities [1])`` as float arrays (empty if none)."""
@@ -291,6 +325,26 @@ class SizeDistribution(Model):
             return d
 
         return f
+
+    def _upper_partial_moment(self, k: float, r):
+        """``∫_r^high s^k f(s) ds`` [m^k] on a float array with ``low <= r < high``, atoms
+        above ``r`` included. Default ``E[R^k]`` minus :meth:`_partial_moment`, which loses
+        the upper tail's digits: override where it can be computed directly."""
+        import numpy as np
+
+        return np.maximum(self.moment(k) - self._partial_moment(k, r), 0.0)
+
+    def _weighted_cdf(self, k: float, r):
+        """The cdf [1] of the ``r^k``-weighted view, ``∫_low^r s^k f(s) ds / E[R^k]``, for
+        ``low <= r < high``. Default :meth:`_partial_moment` over :meth:`moment`; override
+        where the partial moment alone is subnormal while its share is not (``k = 3`` for
+        radii of micrometres)."""
+        return self._partial_moment(k, r) / self.moment(k)
+
+    def _weighted_sf(self, k: float, r):
+        """The sf [1] of the ``r^k``-weighted view, ``∫_r^high s^k f(s) ds / E[R^k]``, for
+        ``low <= r < high``; default :meth:`_upper_partial_moment` over :meth:`moment`."""
+        return self._upper_partial_moment(k, r) / self.moment(k)
 
     def _moment(self, k: float) -> float:
         """``E[R^k]`` [m^k]; default the partial moment over the whole support."""
@@ -714,6 +768,21 @@ class SizeDistribution(Model):
             out[inside] = np.maximum(self._partial_moment(k, r[inside]), 0.0)
         return out
 
+    def _upper_partial_moment_all(self, k: float, r):
+        import numpy as np
+
+        r = np.asarray(r, dtype=float)
+        low, high = self.support
+        out = np.zeros(r.shape)
+        out[np.isnan(r)] = np.nan
+        below = r < low
+        if below.any():
+            out[below] = self.moment(k)
+        inside = (r >= low) & (r < high)
+        if inside.any():
+            out[inside] = np.maximum(self._upper_partial_moment(k, r[inside]), 0.0)
+        return out
+
     def _invert(self, q, *, upper: bool):
         """Vectorised bisection for ``F(r) = q`` (or ``S(r) = q`` when ``upper``): the
         generalised inverse, robust for jumps (atoms) and flat stretches of the cdf.
@@ -808,8 +877,10 @@ class WeightedView(SizeDistribution):
     as ``base`` does. Where the reweighted distribution
     is again of a known family (a log-normal stays log-normal, ``equal`` stays itself), the
     base passes that distribution as ``equivalent`` and every kernel is delegated to it;
-    otherwise the kernels come from the base's partial moments, and the quantile is found by
-    bisection.
+    otherwise the kernels come from the base's partial moments (the cdf from those below
+    ``r``, the sf from those above: :meth:`SizeDistribution._weighted_cdf` and
+    :meth:`~SizeDistribution._weighted_sf`), and the quantile is found by bisection (of the
+    sf above the median).
     """
 
     name: ClassVar[str] = ""
@@ -879,12 +950,13 @@ class WeightedView(SizeDistribution):
     def _cdf(self, r):
         if self.equivalent is not None:
             return self.equivalent._cdf(r)
-        return self.base._partial_moment(self.power, r) / self._norm
+        return self.base._weighted_cdf(self.power, r)
 
     def _sf(self, r):
+        # from the upper partial moment: 1 - cdf would lose the upper tail
         if self.equivalent is not None:
             return self.equivalent._sf(r)
-        return 1.0 - self._cdf(r)
+        return self.base._weighted_sf(self.power, r)
 
     def _ppf(self, q):
         if self.equivalent is not None:
@@ -922,10 +994,21 @@ class WeightedView(SizeDistribution):
         return self.base._breakpoints()
 
     def _moment(self, k: float) -> float:
+        # The equivalent's own moment: E[R^(k+p)] of the base may be subnormal where the
+        # ratio is not (E[R^66.5] = 1e-305 of a table of micrometre radii, 2e-12 lost).
+        if self.equivalent is not None:
+            return self.equivalent.moment(k)
         return self.base.moment(k + self.power) / self._norm
 
     def _partial_moment(self, k: float, r):
+        if self.equivalent is not None:
+            return self.equivalent._partial_moment(k, r)
         return self.base._partial_moment(k + self.power, r) / self._norm
+
+    def _upper_partial_moment(self, k: float, r):
+        if self.equivalent is not None:
+            return self.equivalent._upper_partial_moment(k, r)
+        return self.base._upper_partial_moment(k + self.power, r) / self._norm
 
     def _central_radius(self) -> float:
         central = self.base.moment(self.power + 1.0) / self._norm

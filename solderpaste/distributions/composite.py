@@ -474,6 +474,11 @@ class MixtureDistribution(SizeDistribution):
     def _partial_moment(self, k, r):
         return sum(w * m._partial_moment_all(k, r) for w, m in self._parts())
 
+    def _upper_partial_moment(self, k, r):
+        # the components' own upper tails (not E[R^k] minus the partial moment): the
+        # volume-weighted view's sf keeps its digits near q = 1
+        return sum(w * m._upper_partial_moment_all(k, r) for w, m in self._parts())
+
     @property
     def variance(self) -> float:
         """Within-component plus between-component variance (no ``E[R²] - E[R]²``)."""

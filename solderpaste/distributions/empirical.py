@@ -19,7 +19,10 @@ the number density a packing needs is
 
 where ``G`` is the interpolated volume-cumulative curve. Integrals of ``s^m g(s)`` are done
 by Gauss–Legendre quadrature on a geometric refinement of each table interval (exact to
-rounding for the polynomial pieces of ``g`` times any power of ``s``).
+rounding for the polynomial pieces of ``g`` times any power of ``s``: moments of orders -0.5 to
+63.5 within 6e-16 of the pieces integrated exactly in mpmath, as long as ``s^m`` is no
+subnormal float), with ``g`` evaluated about the nearer end of its piece; the sf sums the cells
+above ``r``, so that it keeps its digits near ``q = 1``.
 
 References
 ----------
@@ -43,6 +46,26 @@ __all__ = ["EmpiricalDistribution"]
 #: Largest ratio between neighbouring nodes of the quadrature grid inside a table interval.
 _GRID_RATIO = 1.02
 _NEWTON_STEPS = 40
+
+
+def _about_right_ends(coefficients, knots):
+    """The pieces ``sum_n c_n (s - x_i)^n`` of a piecewise polynomial (``coefficients`` as
+    :class:`scipy.interpolate.PPoly` holds them, highest power first) re-expanded about each
+    piece's right end, ``sum_l b_l (s - x_{i+1})^l``, in exact rational arithmetic and then
+    rounded (the same polynomial, to an ulp of each coefficient)."""
+    import numpy as np
+    from fractions import Fraction
+
+    degree = coefficients.shape[0] - 1
+    out = np.empty(coefficients.shape)
+    for i in range(coefficients.shape[1]):
+        a = [Fraction(float(v)) for v in coefficients[::-1, i]]  # lowest power first
+        h = Fraction(float(knots[i + 1])) - Fraction(float(knots[i]))
+        for l in range(degree + 1):
+            b = sum((a[n] * math.comb(n, l) * h ** (n - l) for n in range(l, degree + 1)),
+                    Fraction(0))
+            out[degree - l, i] = float(b)
+    return out
 
 
 class EmpiricalDistribution(SizeDistribution):
@@ -223,26 +246,53 @@ class EmpiricalDistribution(SizeDistribution):
         nodes16, weights16 = np.polynomial.legendre.leggauss(16)
         nodes4, weights4 = np.polynomial.legendre.leggauss(4)
         tables = {"curve": curve, "density": density, "grid": grid,
+                  "right": _about_right_ends(density.c, x),
                   "gl16": (nodes16, weights16), "gl4": (nodes4, weights4), "cumulative": {}}
         cache["tables"] = tables
         return tables
 
-    def _table_density(self, s):
-        """``g(s) = G'(s)`` [1/m]: the density of the table's own weighting."""
+    def _table_density(self, s, top=None, below=None, piece=None):
+        """``g(s) = G'(s)`` [1/m]: the density of the table's own weighting, from each
+        piece's polynomial about its nearer end: about the left end alone it cancels near the
+        right one where ``g`` falls to 0 there (``1e-11`` absolute, all of ``g`` an ulp before
+        the table's last size, and the sf near ``q = 1`` with it). Quadrature passes its
+        nodes as ``s = top - below`` and the ``piece`` they lie in: the offsets from the
+        piece's ends, ``(top - x_i) - below``, then keep their digits where the cell is tiny
+        (``s`` itself is rounded to an ulp of the radius: 6e-12 of a cell of 5e-10 m)."""
         import numpy as np
 
-        g = self._tables()["density"](s)
-        return np.clip(np.nan_to_num(g, nan=0.0), 0.0, None)
+        tables = self._tables()
+        x = self._knots
+        s = np.asarray(s, dtype=float)
+        if top is None:
+            top, below = s, np.zeros(s.shape)
+        if piece is None:
+            piece = np.searchsorted(x, s, side="right") - 1
+        i = np.clip(piece, 0, x.size - 2)
+        left_offset = (top - x[i]) - below
+        right_offset = (top - x[i + 1]) - below
+        right = -right_offset < left_offset
+        offset = np.where(right, right_offset, left_offset)
+        g = np.zeros(s.shape)
+        for row_left, row_right in zip(tables["density"].c, tables["right"]):
+            # Horner, highest power first
+            g = g * offset + np.where(right, row_right[i], row_left[i])
+        inside = (s >= x[0]) & (s <= x[-1])
+        return np.where(inside, np.clip(g, 0.0, None), 0.0)
 
     def _gauss(self, m: float, a, b, rule: str):
         import numpy as np
 
         nodes, weights = self._tables()[rule]
         half = 0.5 * (b - a)
-        mid = 0.5 * (b + a)
-        s = mid[..., None] + half[..., None] * nodes
+        # the nodes as offsets below b (see _table_density), in the piece of the cell's middle
+        below = half[..., None] * (1.0 - nodes)
+        top = np.broadcast_to(np.asarray(b, dtype=float)[..., None], below.shape)
+        s = top - below
+        piece = np.searchsorted(self._knots, 0.5 * (b + a), side="right") - 1
+        piece = np.broadcast_to(np.asarray(piece)[..., None], below.shape)
         with np.errstate(divide="ignore", invalid="ignore"):
-            vals = np.where(s > 0, s ** m, 0.0) * self._table_density(s)
+            vals = np.where(s > 0, s ** m, 0.0) * self._table_density(s, top, below, piece)
         return half * (vals @ weights)
 
     def _grid_integral(self, m: float):
@@ -265,6 +315,22 @@ class EmpiricalDistribution(SizeDistribution):
         r = np.asarray(r, dtype=float)
         j = np.clip(np.searchsorted(grid, r, side="right") - 1, 0, grid.size - 2)
         return self._grid_integral(m)[j] + self._gauss(m, grid[j], r, "gl4")
+
+    def _upper_integral(self, m: float, r):
+        """``∫_r^{x_end} s^m g(s) ds`` for radii ``x0 <= r <= x_end``, from the grid's cells
+        above ``r`` summed from the top (not the whole integral minus :meth:`_integral`,
+        which loses the upper tail's digits)."""
+        import numpy as np
+
+        tables = self._tables()
+        grid = tables["grid"]
+        upper = tables.setdefault("upper", {})
+        if m not in upper:
+            pieces = self._gauss(m, grid[:-1], grid[1:], "gl16")  # (not cumulative's diff)
+            upper[m] = np.concatenate([np.cumsum(pieces[::-1])[::-1], [0.0]])
+        r = np.asarray(r, dtype=float)
+        j = np.clip(np.searchsorted(grid, r, side="right") - 1, 0, grid.size - 2)
+        return upper[m][j + 1] + self._gauss(m, r, grid[j + 1], "gl4")
 
     @property
     def _shift(self) -> float:
@@ -301,27 +367,96 @@ class EmpiricalDistribution(SizeDistribution):
             return np.nan_to_num(self._tables()["curve"](r), nan=1.0)
         return self._integral(-3.0, r) / self._normaliser
 
+    def _sf(self, r):
+        if self.weighting == "number":
+            return self._table_sf(r)
+        return self._upper_integral(-3.0, r) / self._normaliser
+
+    def _table_sf(self, r):
+        """``1 - G(r)`` of a table of its own weighting: ``1 - G`` at the knot above ``r``
+        (exact for levels from 1/2 up: a quantile at a table's level, on a flat step, is the
+        step's start as from the cdf) plus ``∫_r^{knot} g(s) ds`` from the grid's cells up
+        to that knot (not ``1 - G(r)``, which loses the upper tail's digits)."""
+        import numpy as np
+
+        tables = self._tables()
+        grid, x = tables["grid"], self._knots
+        if "within" not in tables:
+            pieces = self._gauss(0.0, grid[:-1], grid[1:], "gl16")
+            knot = np.searchsorted(x, 0.5 * (grid[:-1] + grid[1:]), side="right") - 1
+            within = np.zeros(grid.size)
+            for c in range(pieces.size - 1, -1, -1):  # summed from the top of each piece
+                same = c + 1 < pieces.size and knot[c + 1] == knot[c]
+                within[c] = pieces[c] + (within[c + 1] if same else 0.0)
+            tables["within"] = within
+        r = np.asarray(r, dtype=float)
+        j = np.clip(np.searchsorted(grid, r, side="right") - 1, 0, grid.size - 2)
+        i = np.clip(np.searchsorted(x, r, side="right") - 1, 0, x.size - 2)
+        # the cells above r's cell up to r's knot above, and r's cell from r on
+        above = np.where(grid[j + 1] < x[i + 1], tables["within"][j + 1], 0.0)
+        return (1.0 - self._cum[i + 1]) + (above + self._gauss(0.0, r, grid[j + 1], "gl4"))
+
     def _partial_moment(self, k, r):
         return self._integral(k + self._shift, r) / self._normaliser
+
+    def _upper_partial_moment(self, k, r):
+        return self._upper_integral(k + self._shift, r) / self._normaliser
 
     def _moment(self, k: float) -> float:
         return float(self._grid_integral(k + self._shift)[-1]) / self._normaliser
 
     def _ppf(self, q):
-        """Invert the cdf: the grid cell that holds ``q``, then safeguarded Newton steps."""
+        """Invert the cdf: the grid cell that holds ``q``, then safeguarded Newton steps; above
+        the median the sf at ``1 - q`` (exact there), so that ``q`` near 1 keeps its tail."""
+        import numpy as np
+
+        q = np.asarray(q, dtype=float)
+        upper = q > 0.5
+        out = np.empty(q.shape)
+        if (~upper).any():
+            out[~upper] = self._newton_quantile(q[~upper], upper=False)
+        if upper.any():
+            out[upper] = self._newton_quantile(1.0 - q[upper], upper=True)
+        return out
+
+    def _isf(self, p):
+        import numpy as np
+
+        p = np.asarray(p, dtype=float)
+        lower = p >= 0.5
+        out = np.empty(p.shape)
+        if lower.any():
+            out[lower] = self._newton_quantile(1.0 - p[lower], upper=False)
+        if (~lower).any():
+            out[~lower] = self._newton_quantile(p[~lower], upper=True)
+        return out
+
+    def _newton_quantile(self, q, *, upper: bool):
+        """The smallest radius with ``F(r) >= q`` (``upper``: with ``S(r) <= q``): the grid
+        cell that holds it, then safeguarded Newton steps."""
         import numpy as np
 
         grid = self._tables()["grid"]
-        if self.weighting == "number":
-            cell_cdf = np.nan_to_num(self._tables()["curve"](grid), nan=1.0)
+        if upper:
+            # the sf at the nodes, from the cells above: negated, it increases as the cdf
+            sign = -1.0
+            cell = -self._sf(grid[:-1])
+            cell = np.concatenate([cell, [0.0]])
+            value = self._sf
         else:
-            cell_cdf = self._grid_integral(-3.0) / self._normaliser
-        cell_cdf = np.maximum.accumulate(cell_cdf)
-        j = np.clip(np.searchsorted(cell_cdf, q, side="left") - 1, 0, grid.size - 2)
+            sign = 1.0
+            if self.weighting == "number":
+                cell = np.nan_to_num(self._tables()["curve"](grid), nan=1.0)
+            else:
+                cell = self._grid_integral(-3.0) / self._normaliser
+            value = self._cdf
+        target = sign * q
+        cell = np.maximum.accumulate(cell)
+        j = np.clip(np.searchsorted(cell, target, side="left") - 1, 0, grid.size - 2)
         lo, hi = grid[j].copy(), grid[j + 1].copy()
-        f_lo, f_hi = cell_cdf[j], cell_cdf[j + 1]
+        f_lo, f_hi = cell[j], cell[j + 1]
         with np.errstate(divide="ignore", invalid="ignore"):
-            x = np.where(f_hi > f_lo, lo + (q - f_lo) / (f_hi - f_lo) * (hi - lo), hi)
+            x = np.where(f_hi > f_lo, lo + (target - f_lo) / (f_hi - f_lo) * (hi - lo), hi)
         x = np.clip(x, lo, hi)
         # Newton from the linear guess inside a 2 % cell converges in a few steps; only the
         # radii not yet converged are iterated on.
@@ -330,14 +465,14 @@ class EmpiricalDistribution(SizeDistribution):
         for _ in range(_NEWTON_STEPS):
             if not active.size:
                 break
-            xa, qa = x[active], q[active]
-            fx = self._cdf(xa)
+            xa, qa = x[active], target[active]
+            fx = sign * value(xa)
             below = fx < qa
             lo[active] = np.where(below, xa, lo[active])
             hi[active] = np.where(below, hi[active], xa)
             dens = self._pdf(xa)
             with np.errstate(divide="ignore", invalid="ignore"):
-                step = xa - (fx - qa) / dens
+                step = xa - (fx - qa) / dens  # (sign S)' = f: the same step
             la, ha = lo[active], hi[active]
             nxt = np.where((dens > 0) & (step >= la) & (step <= ha), step, 0.5 * (la + ha))
             exact = fx == qa

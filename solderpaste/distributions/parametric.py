@@ -48,6 +48,18 @@ _HALF_NORMAL = 1e-20
 #: The nodes and weights of Gauss–Legendre on ``[0, 1]``, built on first use (numpy is
 #: imported lazily).
 _GAUSS_LEGENDRE: list = []
+#: The integer-order partial moment's recurrence is kept where its running error bound is
+#: below this (relative); elsewhere, while ``s^k f(s)`` still rises at ``r``, it subtracts
+#: the boundary term ``r^j f(r)`` from a larger sum (measured against mpmath for N(1, 0.2²):
+#: ``k = 3`` 2e-5 off at ``r = mean/1000``, 2e-13 at ``0.3 mean``; ``k = 64`` 3e-3 at half
+#: the peak of ``s^k f(s)``; below 3e-15 from that peak up), and the partial moment is
+#: integrated instead (:meth:`NormalDistribution._rising_moment`). The bound overestimates
+#: by up to 10 times: a lower one sends more radii to the quadrature (2.5 times the cost
+#: of the volume-weighted cdf at 5e-15) for no digit.
+_RECURRENCE_TOLERANCE = 1e-14
+#: The exponent drops ``u`` [1] at which :meth:`NormalDistribution._rising_moment` splits its
+#: integral (each piece by 12-point Gauss–Legendre: below ``exp(-50)`` nothing is left).
+_RISING_DROPS = (0.0, 1.0, 2.5, 5.0, 9.0, 15.0, 24.0, 36.0, 50.0)
 
 
 def _gauss_legendre():
@@ -77,6 +89,24 @@ def _power_exp(x: float, k: float, t: float) -> float:
         j = math.floor(t / _LN2)
         head = mant ** k * 2.0 ** (ek - n) * math.exp(t - j * _LN2)  # in [2^-64, 8)
         return float(np.ldexp(head, n + j))  # inf beyond the floats, 0 below them
+
+
+def _power_exp_array(x, k: float, t):
+    """``x^k exp(t)`` elementwise for arrays ``x > 0`` (or 0) and ``t``: the product where both
+    factors are normal floats, :func:`_power_exp` (rounded once) where one alone under- or
+    overflows (``(1e-300)^4`` times a density)."""
+    import numpy as np
+
+    x, t = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(t, dtype=float))
+    with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+        power = x ** k
+        out = power * np.exp(t)
+    odd = ~((power >= sys.float_info.min) & (power <= sys.float_info.max)
+            & (np.abs(t) < _LOG_FLOAT_MAX))
+    if odd.any():
+        out[odd] = [0.0 if a == 0.0 else _power_exp(float(a), k, float(b))
+                    for a, b in zip(x[odd], t[odd])]
+    return out
 
 
 def _log_ratio(x: float, y: float) -> float:
@@ -485,9 +515,13 @@ class NormalDistribution(SizeDistribution):
     def _partial_moment(self, k, r):
         """``∫_0^r s^k f(s) ds``: for integer ``k`` by the recurrence that integration by parts
         gives for the Gaussian, ``P_{j+1} = mu P_j + sigma² (j P_{j-1} - r^j f(r) + 0^j f(0))``,
-        started from ``P_0 = F(r)`` (every term positive for ``r >> 0``: no cancellation);
-        for fractional ``-1 < k <= 64`` in the standard variable (:meth:`_standard_moment`),
-        for other orders by the quadrature in ``r``."""
+        started from ``P_0 = F(r)`` (every term positive for ``r >> 0``: no cancellation),
+        with a running bound of its rounding error; where that bound exceeds
+        :data:`_RECURRENCE_TOLERANCE` and ``s^k f(s)`` still rises at ``r`` (the recurrence
+        then cancels: near ``r = 0`` it lost every digit) by :meth:`_rising_moment`, within
+        ``3e-14 + 2 z² eps`` of mpmath (``z = (r - mean)/std``) for ``r`` from 1e-300 up and
+        ``k`` up to 64; for fractional ``-1 < k <= 64`` in the standard variable
+        (:meth:`_standard_moment`), for other orders by the quadrature in ``r``."""
         import numpy as np
 
         if self._degenerate:
@@ -498,6 +532,23 @@ class NormalDistribution(SizeDistribution):
             r = np.asarray(r, dtype=float)
             return np.reshape([self._standard_moment(k, float(x)) for x in r.flat], r.shape)
         r = np.asarray(r, dtype=float)
+        cur, bound = self._moment_recurrence(int(k), r)
+        if k >= 1:
+            m = self._mu / self._sigma
+            # where s^k f(s) peaks, in s/std: the root of t² - m t - k = 0
+            peak = m if m > 1e150 else 0.5 * m + math.sqrt(0.25 * m * m + k)
+            with np.errstate(invalid="ignore"):
+                rising = (bound > _RECURRENCE_TOLERANCE) & (self._delta(r) < peak)
+            if rising.any():
+                cur[rising] = self._rising_moment(int(k), r[rising])
+        return cur
+
+    def _moment_recurrence(self, k: int, r):
+        """The recurrence of :meth:`_partial_moment` for ``P_k(r)``, and a bound [1] on its
+        relative rounding error (the cdf it starts from taken as 4 ulps off: its ``z² eps``
+        is shared by every method)."""
+        import numpy as np
+
         # sigma² f = sigma (sigma f): the density in z, sigma f <= 0.8, never overflows (f
         # itself does for std = 1e-320, and sigma² = 0 then: 0 * inf = NaN)
         g_r = self._standard_density(r)
@@ -506,15 +557,118 @@ class NormalDistribution(SizeDistribution):
         var = sigma * sigma
         prev = np.zeros(r.shape)
         cur = self._cdf(r)
+        err_prev, err = np.zeros(r.shape), np.full(r.shape, 4.0)  # in units of eps
         with np.errstate(over="ignore", invalid="ignore"):
             # Where the density has underflowed to 0, r^j f(r) is 0 even if r^j overflows
             # (r near the largest float), not inf * 0 = NaN.
-            tails = [np.where(g_r == 0.0, 0.0, r ** j * g_r) for j in range(int(k))]
+            tails = [np.where(g_r == 0.0, 0.0, r ** j * g_r) for j in range(k)]
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            for j in range(k):
+                edge = g_0 if j == 0 else 0.0
+                first, second = mu * cur, var * (j * prev)
+                nxt = first + second + sigma * (edge - tails[j])
+                # each term's own error and rounding, and the additions (f(0) - f(r) near
+                # r = 0 is itself a cancellation: the two are counted apart; a cancelled
+                # P_j may have come out negative)
+                size = np.abs(first) * (err + 3.0) + np.abs(second) * (err_prev + 4.0) \
+                    + (6.0 * sigma) * (edge + tails[j])
+                err_prev, err = err, size / np.abs(nxt)
+                prev, cur = cur, nxt
+        return cur, err * (0.5 * sys.float_info.epsilon)
+
+    def _rising_moment(self, k: int, r):
+        """``∫_0^r s^k f(s) ds`` [m^k] for integer ``k >= 1`` where ``s^k f(s)`` rises up to
+        ``r`` (``r/std`` below its peak), without cancellation: with ``s = r (1 - y)``,
+
+        .. math::
+
+            r^{k+1} f(r) \\int_0^1 (1 - y)^k \\exp(-A y - B y^2)\\,dy, \\qquad
+            A = -z\\,d, \\quad B = d^2/2,
+
+        ``d = r/std``, ``z = (r - mean)/std``: a positive, decreasing integrand (``A + k >=
+        0`` below the peak), below ``exp(-(A + k) y - B y²)``. That bound falls by
+        :data:`_RISING_DROPS` at the ends of the pieces, each integrated by 12-point
+        Gauss–Legendre; ``r^{k+1}`` and ``f(r)`` are multiplied without an intermediate
+        under- or overflow (:func:`_power_exp_array`, ``r`` = 1e-300)."""
+        import numpy as np
+
+        r = np.asarray(r, dtype=float)
+        out = np.zeros(r.shape)
+        z, d = self._z(r), self._delta(r)
+        with np.errstate(over="ignore", invalid="ignore"):
+            slope = -z * d  # A
+            keep = np.isfinite(slope) & (self._standard_density(r) > 0.0)
+        if not keep.any():
+            return out
+        z, d, slope = z[keep], d[keep], slope[keep]
+        rate = np.maximum(slope + k, 0.0)
+        drops = np.asarray(_RISING_DROPS)
+        # the ends y(u) of the pieces: the root of rate y + (d y)²/2 = u, without overflow
+        root = np.hypot(rate[:, None], math.sqrt(2.0) * d[:, None] * np.sqrt(drops))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ends = np.where(drops > 0.0, 2.0 * drops / (rate[:, None] + root), 0.0)
+        ends = np.minimum(ends, 1.0)
+        nodes, weights = _gauss_legendre()
+        lo, width = ends[:, :-1], np.diff(ends, axis=1)
+        y = lo[..., None] + width[..., None] * nodes
+        with np.errstate(divide="ignore", over="ignore", under="ignore"):
+            dy = d[:, None, None] * y
+            values = np.exp(k * np.log1p(-y) - slope[:, None, None] * y - 0.5 * dy * dy)
+        integral = np.sum(width * (values @ weights), axis=1)
+        with np.errstate(divide="ignore"):
+            log_rest = (np.log(integral) - 0.5 * z * z - self._log_mass - math.log(_SQRT_2PI)
+                        - math.log(self._sigma))
+        out[keep] = _power_exp_array(r[keep], k + 1.0, log_rest)
+        return out
+
+    def _upper_partial_moment(self, k, r):
+        """``∫_r^inf s^k f(s) ds``: for integer ``k`` by the recurrence ``U_{j+1} = mu U_j +
+        sigma² (j U_{j-1} + r^j f(r))`` from ``U_0 = S(r)``, every term positive for ``r >=
+        0`` (no cancellation: within ``k`` ulps or so); otherwise ``E[R^k]`` minus the
+        partial moment."""
+        import numpy as np
+
+        if self._degenerate:
+            return np.where(r < self._mu, radius_power(self._mu, k), 0.0)
+        if not _is_integer_order(k):
+            return super()._upper_partial_moment(k, r)
+        r = np.asarray(r, dtype=float)
+        g_r = self._standard_density(r)  # sigma f, as in _moment_recurrence
+        mu, sigma = self._mu, self._sigma
+        var = sigma * sigma
+        prev, cur = np.zeros(r.shape), self._sf(r)
         for j in range(int(k)):
-            boundary = (g_0 if j == 0 else 0.0) - tails[j]
-            nxt = mu * cur + var * (j * prev) + sigma * boundary
-            prev, cur = cur, nxt
+            with np.errstate(over="ignore", invalid="ignore"):
+                tail = np.where(g_r == 0.0, 0.0, r ** j * g_r)
+            prev, cur = cur, mu * cur + var * (j * prev) + sigma * tail
         return cur
+
+    def _unit_twin(self):
+        """This normal in units of ``max(mean, std)`` (mean and std at most 1), and that
+        unit [m]: its weighted cdf and sf keep partial moments of order 3 of micrometre radii
+        (1e-15 m³ and below, subnormal from a share of 1e-293 on) away from the subnormals."""
+        cache = self._moment_cache()
+        if "unit_twin" not in cache:
+            scale, twin = max(self._mu, self._sigma), self
+            if scale != 1.0:
+                try:
+                    twin = NormalDistribution(mean=self._mu / scale, std=self._sigma / scale)
+                except ParameterError:  # mean/std below the floats (1e-200 over 1e200)
+                    scale = 1.0
+            cache["unit_twin"] = (twin, scale)
+        return cache["unit_twin"]
+
+    def _weighted_cdf(self, k, r):
+        twin, scale = self._unit_twin()
+        if twin is self or self._degenerate:
+            return super()._weighted_cdf(k, r)
+        return twin._partial_moment(k, r / scale) / twin.moment(k)
+
+    def _weighted_sf(self, k, r):
+        twin, scale = self._unit_twin()
+        if twin is self or self._degenerate:
+            return super()._weighted_sf(k, r)
+        return twin._upper_partial_moment(k, r / scale) / twin.moment(k)
 
     def _positive_at_zero(self) -> bool:
         # The truncated normal's density at 0 is positive, however far below it lies (it
