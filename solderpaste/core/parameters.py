@@ -50,6 +50,9 @@ class Parameter:
         For ``kind="str"``: the allowed values.
     optional : bool
         Whether ``None`` is allowed.
+    fittable : bool
+        Whether a least-squares fit may adjust it (default True); False for a numerical
+        setting that is no property of the material (a solver's tolerance).
     """
 
     name: str
@@ -63,6 +66,7 @@ class Parameter:
     high_inclusive: bool = True
     choices: tuple[str, ...] | None = None
     optional: bool = False
+    fittable: bool = True
 
     def __post_init__(self) -> None:
         if self.kind not in _KINDS:

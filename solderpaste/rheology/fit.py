@@ -10,7 +10,8 @@ would decide the fit). ``residuals="absolute"`` fits ``tau`` itself.
 
 The approach is that of :mod:`solderpaste.viscosity.fit` (trust-region reflective
 :func:`scipy.optimize.least_squares` inside the parameters' declared bounds, covariance
-``s^2 (J^T J)^-1`` from the Jacobian at the solution); scipy.optimize and xarray are imported
+``s^2 (J^T J)^+`` from the Jacobian at the solution, the checks and warnings of
+:mod:`solderpaste.core.fitting`); scipy.optimize and xarray are imported
 only when :func:`fit` is called.
 """
 
@@ -51,14 +52,16 @@ def default_free(curve: FlowCurve) -> list[str]:
 
 def _data(rate: Any, stress: Any, residuals: str) -> tuple[np.ndarray, np.ndarray]:
     try:
-        x = np.asarray(rate, dtype=float).ravel()
-        y = np.asarray(stress, dtype=float).ravel()
+        x = np.asarray(rate, dtype=float)
+        y = np.asarray(stress, dtype=float)
     except (TypeError, ValueError) as exc:
         raise ParameterError(f"fit: shear_rate and shear_stress must be arrays of real numbers "
                              f"({exc}).") from None
-    if x.shape != y.shape:
-        raise ParameterError(f"fit: shear_rate ({x.size} values) and shear_stress ({y.size} "
-                             "values) must have the same length: one stress per shear rate.")
+    if x.shape != y.shape:  # before flattening: a (2, 3) and a (3, 2) array do not pair up
+        raise ParameterError(f"fit: shear_rate (shape {x.shape}) and shear_stress (shape "
+                             f"{y.shape}) must have the same shape, not only the same "
+                             "length: one stress per shear rate.")
+    x, y = x.ravel(), y.ravel()
     for name, v in (("shear_rate", x), ("shear_stress", y)):
         bad = ~np.isfinite(v)
         if bad.any():
@@ -72,11 +75,28 @@ def _data(rate: Any, stress: Any, residuals: str) -> tuple[np.ndarray, np.ndarra
                 f"fit: the point (shear_rate = {float(x[i])!r}, shear_stress = {float(y[i])!r}) "
                 "is not allowed with residuals='log'; rates and stresses must be > 0 (or pass "
                 "residuals='absolute').")
+    zero = x == 0.0
+    if zero.any():
+        i = int(np.argmax(zero))
+        raise ParameterError(
+            f"fit: shear_rate = 0.0 is not allowed ({int(zero.sum())} of {x.size} points, e.g. "
+            f"point {i} with shear_stress = {float(y[i])!r}); a flow curve's stress at rest is 0 "
+            "by convention (tau(0) = 0, below any yield stress), so such a point says nothing "
+            "the curve can fit: leave the points at rest out.")
+    wrong = ((x < 0) & (y > 0)) | ((x > 0) & (y < 0))
+    if wrong.any():
+        i = int(np.argmax(wrong))
+        raise ParameterError(
+            f"fit: the point (shear_rate = {float(x[i])!r}, shear_stress = {float(y[i])!r}) is "
+            f"not allowed ({int(wrong.sum())} of {x.size} points); a flow curve's stress has "
+            "the sign of its shear rate (tau(-rate) = -tau(rate)): correct the sign of the "
+            "rate or of the stress.")
     return x, y
 
 
 def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
-        start: Mapping[str, float] | None = None, residuals: str = "log"):
+        start: Mapping[str, float] | None = None, residuals: str = "log",
+        max_nfev: int | None = None):
     """Least-squares fit of a flow curve's parameters to a measured flow curve.
 
     Parameters
@@ -95,7 +115,10 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
         Starting values of some free parameters (default: ``curve``'s values).
     residuals : {"log", "absolute"}
         ``ln tau_measured - ln tau_fitted`` (rates and stresses must be > 0), or
-        ``tau_measured - tau_fitted`` [Pa].
+        ``tau_measured - tau_fitted`` [Pa]. With ``"absolute"`` a negative rate is allowed
+        (its stress must be negative too); a rate of 0 is refused with either.
+    max_nfev : int, optional
+        Most residual evaluations of the optimiser (default: scipy's, ``100 p``).
 
     Returns
     -------
@@ -104,17 +127,35 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
         ``fitted_shear_stress`` and ``residual``. Dimension ``parameter`` (the free names,
         twin ``parameter2``; coordinate ``parameter_units``): ``estimate``, ``standard_error``,
         ``at_bound`` (1 where the estimate sits on a bound of its parameter, where the
-        standard error means little) and ``covariance`` (``s^2 (J^T J)^-1``,
-        ``s^2 = SSR/(m - p)``; NaN where the data do not determine a parameter). Attributes:
-        the fitted curve's provenance (``model_kind``, ``model_name``, ``model_parameters``),
-        ``free_parameters``, ``fixed_parameters`` (JSON), ``residuals``, ``rms_residual``,
-        ``cost``, ``nfev``, ``success`` (0/1), ``message``.
+        standard error means little: on it to 1e-6, or the unconstrained Gauss-Newton step
+        heading for it and ending on it, beyond it or within 2 SE of it; independent of units,
+        see :mod:`solderpaste.core.fitting`),
+        ``covariance`` (``s^2 (J^T J)^+``, ``s^2 = SSR/(m - p)``, on the parameters the data
+        determine; NaN only in the rows and columns of one they do not) and ``correlation``.
+        Attributes: the fitted curve's provenance (``model_kind``, ``model_name``,
+        ``model_parameters``), ``free_parameters``, ``fixed_parameters`` (JSON),
+        ``residuals``, ``rms_residual``, ``cost``, ``nfev``, ``n_observations``,
+        ``degrees_of_freedom`` (``m - p``), ``reduced_chi_square`` (``SSR/(m - p)``),
+        ``aic``, ``bic`` (Gaussian, ``m ln(SSR/m) + 2p`` and ``+ p ln m``), ``success`` (0/1:
+        the optimiser converged *and* the solution is stationary), ``message``.
+
+    Warns
+    -----
+    FitConvergenceWarning
+        (:mod:`solderpaste.core.fitting`, a ``SeriesConvergenceWarning``) when the fit did not
+        converge or is not stationary.
+    FitWarning
+        (its base) when the data do not determine a parameter, a standard error exceeds ten
+        times its estimate, or two estimates are correlated beyond ``|r| > 0.99``.
 
     Raises
     ------
     ParameterError
-        Bad data, unknown or non-float names in ``free``, or no more points than free
-        parameters.
+        Bad data (shapes differ, non-finite values, a rate of 0, a stress whose sign is not
+        its rate's, values <= 0 with ``residuals="log"``), unknown or non-float names in
+        ``free``, no more points than free parameters, or a solution the curve refuses (e.g.
+        a Carreau start with ``eta_0 < eta_inf`` and ``n > 1``, where every trial nearby is
+        refused too): the message names the values and what to change.
 
     Examples
     --------
@@ -137,7 +178,7 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
                              f"{one_of(str(residuals), RESIDUALS)}")
     x, y = _data(shear_rate, shear_stress, residuals)
     specs = {p.name: p for p in curve.parameters}
-    allowed = [name for name, p in specs.items() if p.kind == "float"]
+    allowed = [name for name, p in specs.items() if p.kind == "float" and p.fittable]
     free = default_free(curve) if free is None else ([free] if isinstance(free, str)
                                                      else list(free))
     if not free:
@@ -172,30 +213,49 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
         x0.append(min(max(value, lo), hi))
     fixed = {k: v for k, v in curve.params.items() if k not in free}
     target = np.log(y) if residuals == "log" else y
+    scale = 1.0 if residuals == "log" else float(np.sqrt(np.mean(y * y)))
+    # an inadmissible trial (one the curve refuses, e.g. Carreau with eta_0 < eta_inf and
+    # n > 1) is far off: a large finite residual steers away, as for tau <= 0
+    penalty = np.full(m, 745.0 if residuals == "log" else 1e3 * max(scale, 1.0))
 
     def evaluate(theta):
         trial = curve.replace(**dict(zip(free, (float(t) for t in theta))))
         return trial, np.asarray(trial.shear_stress(x), dtype=float)
 
     def model_residuals(theta):
-        tau = evaluate(theta)[1]
+        try:
+            tau = evaluate(theta)[1]
+        except ParameterError:
+            return penalty
         if residuals == "log":
             with np.errstate(divide="ignore"):
                 # a trial that gives tau <= 0 is far off: a large finite residual steers away
                 return np.where(tau > 0, np.log(np.where(tau > 0, tau, 1.0)), -745.0) - target
         return tau - target
 
+    from solderpaste.core.fitting import assess, goodness
+
     result = least_squares(model_residuals, np.array(x0), jac="3-point",
                            bounds=(np.array(lower), np.array(upper)), x_scale="jac",
-                           method="trf")
-    fitted_curve, tau_fit = evaluate(result.x)
-    res = target - (np.log(tau_fit) if residuals == "log" else tau_fit)
-    ssr = float(res @ res)
-    cov = _covariance(result.jac, ssr / (m - p))
+                           method="trf", max_nfev=max_nfev)
+    try:
+        fitted_curve, tau_fit = evaluate(result.x)
+    except ParameterError as exc:
+        from solderpaste.core.fitting import FitFailedError
+
+        found = ", ".join(f"{n} = {float(v):.6g}" for n, v in zip(free, result.x))
+        raise FitFailedError(
+            f"fit: {curve._owner()} has no admissible least-squares solution from this start: "
+            f"the optimiser stopped at {found}, which the curve refuses ({exc}). Start from "
+            "values the curve accepts, nearer the data (start={...}), or fix a parameter "
+            "(free=[...]).") from None
+    with np.errstate(divide="ignore"):
+        res = target - (np.log(tau_fit) if residuals == "log" else tau_fit)
+    found = assess(result, free, lower, upper, curve._owner(), scale=scale)
+    ssr, cov = found["ssr"], found["covariance"]
     names = np.array(free, dtype=str)
     units = np.array([specs[n].units for n in free], dtype=str)
-    # trf keeps its iterates strictly inside the bounds; it reports the ones it pressed on
-    at_bound = (np.asarray(result.active_mask) != 0).astype(np.int8)
+    at_bound = found["at_bound"]
     res_units = "1" if residuals == "log" else "Pa"
     ds = xr.Dataset(
         data_vars={
@@ -216,7 +276,11 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
             "at_bound": ("parameter", at_bound,
                          {"units": "1", "long_name": "estimate on a bound of its parameter"}),
             "covariance": (("parameter", "parameter2"), cov,
-                           {"long_name": "covariance of the estimates, s^2 (J^T J)^-1"}),
+                           {"long_name": "covariance of the estimates, s^2 (J^T J)^+",
+                            "description": "NaN in the rows of a parameter the data do not "
+                                           "determine"}),
+            "correlation": (("parameter", "parameter2"), found["correlation"],
+                            {"units": "1", "long_name": "correlation of the estimates"}),
         },
         coords={"parameter": ("parameter", names, {"long_name": "free parameter"}),
                 "parameter2": ("parameter2", names.copy(), {"long_name": "free parameter"}),
@@ -236,17 +300,10 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
         "rms_residual": math.sqrt(ssr / m),
         "cost": float(result.cost),
         "nfev": int(result.nfev),
-        "success": int(bool(result.success)),
-        "message": str(result.message),
+        "n_observations": m,
+        "degrees_of_freedom": m - p,
+        **goodness(ssr, m, p),
+        "success": found["success"],
+        "message": found["message"],
     })
     return ds
-
-
-def _covariance(jac: np.ndarray, s2: float) -> np.ndarray:
-    """``s2 (J^T J)^-1`` through the SVD of ``J``; NaN when ``J`` is rank-deficient."""
-    p = jac.shape[1]
-    _, sv, vt = np.linalg.svd(jac, full_matrices=False)
-    if sv.size == 0 or sv[-1] <= sv[0] * max(jac.shape) * np.finfo(float).eps:
-        return np.full((p, p), np.nan)
-    vs = vt.T / sv
-    return s2 * (vs @ vs.T)

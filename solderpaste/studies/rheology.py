@@ -585,7 +585,8 @@ class SuperposedShearWorkPrecision(Study):
 _FIT_FIXED = ("measured_shear_stress", "fitted_shear_stress", "residual", "rms_residual",
               "wall_time", "shear_rate", "model", "model_name", "model_parameters", "observation",
               "fit_success", "fit_message", "fit_evaluations", "at_bound_parameters",
-              "free_parameters")
+              "free_parameters", "parameter", "parameter2", "correlation", "n_observations",
+              "degrees_of_freedom", "reduced_chi_square", "aic", "bic", "fit_warning")
 
 
 def _fit_point(name: str, params: dict[str, Any], free, rate, stress, residuals: str, *,
@@ -593,10 +594,40 @@ def _fit_point(name: str, params: dict[str, Any], free, rate, stress, residuals:
     from solderpaste.core.registry import get_registry
     from solderpaste.rheology.fit import fit
 
+    import warnings
+
+    import numpy as np
+
+    from solderpaste.core.fitting import FitFailedError, FitWarning
+
     curve = get_registry().load("flow-curve", name, **params)
     start = time.perf_counter()
-    ds = fit(curve, rate, stress, free=free, residuals=residuals)
+    with warnings.catch_warnings(record=True) as caught:
+        # recorded and given again by the parent: a warning in a worker would not reach it
+        warnings.simplefilter("always", FitWarning)
+        try:
+            ds = fit(curve, rate, stress, free=free, residuals=residuals)
+        except FitFailedError as exc:
+            nan = np.full(len(free), np.nan)
+            return {"parameters": list(free), "estimate": nan, "standard_error": nan,
+                    "correlation": np.full((len(free), len(free)), np.nan),
+                    "fitted": np.full(np.size(rate), np.nan),
+                    "residual": np.full(np.size(rate), np.nan), "rms": math.nan,
+                    "success": 0, "failed": True, "message": str(exc), "nfev": 0,
+                    "at_bound": [], "n_observations": int(np.size(rate)),
+                    "degrees_of_freedom": int(np.size(rate)) - len(free),
+                    "reduced_chi_square": math.nan, "aic": math.nan, "bic": math.nan,
+                    "warning": "", "wall_time": time.perf_counter() - start}
+    for w in caught:
+        if not issubclass(w.category, FitWarning):
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    said = "; ".join(str(w.message) for w in caught if issubclass(w.category, FitWarning))
     return {"parameters": [str(n) for n in ds["parameter"].values],
+            "correlation": ds["correlation"].values, "failed": False, "warning": said,
+            "n_observations": int(ds.attrs["n_observations"]),
+            "degrees_of_freedom": int(ds.attrs["degrees_of_freedom"]),
+            "reduced_chi_square": float(ds.attrs["reduced_chi_square"]),
+            "aic": float(ds.attrs["aic"]), "bic": float(ds.attrs["bic"]),
             "units": [str(u) for u in ds["parameter_units"].values],
             "estimate": ds["estimate"].values, "standard_error": ds["standard_error"].values,
             "fitted": ds["fitted_shear_stress"].values, "residual": ds["residual"].values,
@@ -636,17 +667,35 @@ def _fit_labels(choices, frees) -> list[str]:
 
 
 def _warn_unconverged_fits(labels, names, results) -> None:
-    """One :class:`~solderpaste.core.resistance.SeriesConvergenceWarning` (the package's
-    category for a computation that stopped short of its tolerance) for the fits whose
-    optimiser did not converge: which curves, and the optimiser's words. Given by the parent
-    process: a warning in a worker would not reach the user."""
+    """The fits' warnings, given by the parent process (a warning in a worker would not reach
+    the user): a :class:`~solderpaste.core.fitting.FitConvergenceWarning` (a
+    :class:`~solderpaste.core.resistance.SeriesConvergenceWarning`) for the fits that failed
+    (no admissible solution; NaN values) and one for those that did not converge or stopped
+    short of a stationary point, with the optimiser's words; a
+    :class:`~solderpaste.core.fitting.FitWarning` for what :func:`solderpaste.rheology.fit.fit`
+    said of converged fits (undetermined or correlated parameters)."""
     import warnings
 
-    from solderpaste.core.resistance import SeriesConvergenceWarning
+    from solderpaste.core.fitting import FitConvergenceWarning, FitWarning
 
-    bad = [(repr(label) if label == name else f"{label!r} (flow curve {name!r})")
-           + f": {r['message'].rstrip('.')} (nfev = {r['nfev']})"
-           for label, name, r in zip(labels, names, results) if not r["success"]]
+    def who(label, name):
+        return repr(label) if label == name else f"{label!r} (flow curve {name!r})"
+
+    failed = [f"{who(label, name)}: {r['message']}" for label, name, r in
+              zip(labels, names, results) if r.get("failed")]
+    if failed:
+        warnings.warn(
+            f"flow-curve-fit: {len(failed)} of {len(results)} fits failed, their values are "
+            f"NaN (fit_message says why): {' '.join(failed)}", FitConvergenceWarning,
+            stacklevel=3)
+    said = [f"{who(label, name)}: {r['warning']}" for label, name, r in
+            zip(labels, names, results) if r.get("warning") and r["success"]]
+    if said:
+        warnings.warn(f"flow-curve-fit: {' '.join(said)} (fit_warning in the Dataset)",
+                      FitWarning, stacklevel=3)
+    bad = [who(label, name) + f": {r['message'].rstrip('.')} (nfev = {r['nfev']})"
+           for label, name, r in zip(labels, names, results)
+           if not r["success"] and not r.get("failed")]
     if bad:
         warnings.warn(
             f"flow-curve-fit: {len(bad)} of {len(results)} fits did not converge, "
@@ -655,7 +704,7 @@ def _warn_unconverged_fits(labels, names, results) -> None:
             "errors are NaN where the data do not determine a parameter). Give starting values "
             "nearer the data, or fix a parameter the data do not determine (free = [...]; e.g. "
             "a curve without a yield stress fitted to a paste with one runs its zero-shear "
-            "plateau off to infinity).", SeriesConvergenceWarning, stacklevel=3)
+            "plateau off to infinity).", FitConvergenceWarning, stacklevel=3)
 
 
 class FlowCurveFit(Study):
@@ -668,14 +717,20 @@ class FlowCurveFit(Study):
     the free ones and the values of the fixed ones. Every fitted parameter becomes a variable
     of its own name with its units (NaN for curves without it), beside
     ``<name>_standard_error``. Along ``model`` too: ``fit_success`` (1: the optimiser
-    converged), ``fit_message`` (its reason for stopping), ``fit_evaluations`` and
-    ``at_bound_parameters`` (JSON list of the estimates on a bound of their parameter). A fit
-    that did not converge gives a
-    :class:`~solderpaste.core.resistance.SeriesConvergenceWarning` naming the curve and the
-    optimiser's message. A curve's ``model`` label is its ``label`` option, else its name with
-    the values it holds fixed (``cross(rate_exponent=1)``); starting values are in
-    ``model_parameters`` and added to the label (``start: ...``) only to tell apart curves
-    that would share one.
+    converged to a stationary point), ``fit_message`` (its reason for stopping),
+    ``fit_evaluations``, ``at_bound_parameters`` (JSON list of the estimates on a bound of
+    their parameter), ``fit_warning`` (what the fit warned of), ``n_observations``,
+    ``degrees_of_freedom`` (``m - p``), ``reduced_chi_square`` (``SSR/(m - p)``), ``aic`` and
+    ``bic`` (comparable across the curves: lower is better), and ``correlation`` (dimensions
+    ``model``, ``parameter``, ``parameter2``). A fit that did not converge gives a
+    :class:`~solderpaste.core.fitting.FitConvergenceWarning` naming the curve, one whose
+    estimates the data hardly determine a :class:`~solderpaste.core.fitting.FitWarning`;
+    one whose optimiser ends where the curve refuses its parameters (no admissible
+    least-squares solution) gives NaN values, its reason in ``fit_message`` and a warning,
+    and the other curves are still fitted. A curve's ``model`` label is its ``label``
+    option, else its name with the values it holds fixed (``cross(rate_exponent=1)``);
+    starting values are in ``model_parameters`` and added to the label (``start: ...``)
+    only to tell apart curves that would share one.
     """
 
     name = "flow-curve-fit"
@@ -790,7 +845,9 @@ class FlowCurveFit(Study):
             "units": "Pa", "long_name": "measured shear stress"})
         data_vars["fit_success"] = ("model", np.array([r["success"] for r in results],
                                                       dtype=np.int8),
-                                    {"units": "1", "long_name": "the optimiser converged (1)"})
+                                    {"units": "1", "long_name": "the optimiser converged (1)",
+                                     "description": "to a stationary point: a stop where the "
+                                                    "residuals still fall is 0"})
         data_vars["fit_message"] = ("model", np.array([r["message"] for r in results], dtype=str),
                                     {"long_name": "the optimiser's message",
                                      "description": "scipy.optimize.least_squares' reason "
@@ -806,6 +863,38 @@ class FlowCurveFit(Study):
             "model", np.array([json.dumps(r["at_bound"]) for r in results], dtype=str),
             {"long_name": "fitted parameters on a bound of their range (JSON list)",
              "description": "their standard errors mean little (e.g. a yield stress of 0)"})
+        names = list(dict.fromkeys(n for r in results for n in r["parameters"]))
+        corr = np.full((len(results), len(names), len(names)), np.nan)
+        for i, r in enumerate(results):
+            at = [names.index(n) for n in r["parameters"]]
+            corr[i][np.ix_(at, at)] = r["correlation"]
+        data_vars["correlation"] = (("model", "parameter", "parameter2"), corr, {
+            "units": "1", "long_name": "correlation of the fitted parameters",
+            "description": "NaN for parameters a curve does not fit or the data do not "
+                           "determine"})
+        data_vars["n_observations"] = ("model", np.array([r["n_observations"] for r in results],
+                                                         dtype=np.int64),
+                                       {"units": "1", "long_name": "number of measurements m"})
+        data_vars["degrees_of_freedom"] = (
+            "model", np.array([r["degrees_of_freedom"] for r in results], dtype=np.int64),
+            {"units": "1", "long_name": "residual degrees of freedom m - p",
+             "description": "for an interval from few points use Student's t with m - p "
+                            "degrees of freedom, not 1.96"})
+        chi_units = res_units if res_units == "1" else "Pa2"
+        data_vars["reduced_chi_square"] = (
+            "model", np.array([r["reduced_chi_square"] for r in results]),
+            {"units": chi_units, "long_name": "residual variance SSR/(m - p)",
+             "description": "on the log residuals (residuals = 'log'): comparable across "
+                            "curves fitted to the same data"})
+        for key, words in (("aic", "Akaike information criterion m ln(SSR/m) + 2p"),
+                           ("bic", "Bayesian information criterion m ln(SSR/m) + p ln m")):
+            data_vars[key] = ("model", np.array([r[key] for r in results]), {
+                "units": "1", "long_name": words,
+                "description": "lower is better; only differences between curves fitted to "
+                               "the same data mean anything"})
+        data_vars["fit_warning"] = ("model", np.array([r["warning"] for r in results],
+                                                      dtype=str),
+                                    {"long_name": "what the fit warned of (empty: nothing)"})
         data_vars["wall_time"] = ("model", np.array([r["wall_time"] for r in results]),
                                   _attrs(_WALL))
         entries = [(label, c.name, c.params) for label, c in zip(labels, choices)]
@@ -817,6 +906,8 @@ class FlowCurveFit(Study):
                                                       "long_name": "measured shear rate"})
         coords["free_parameters"] = ("model", [json.dumps(t[2]) for t in tasks],
                                      {"long_name": "fitted parameters (JSON list)"})
+        coords["parameter"] = ("parameter", names, {"long_name": "fitted parameter"})
+        coords["parameter2"] = ("parameter2", list(names), {"long_name": "fitted parameter"})
         ds = xr.Dataset(data_vars, coords=coords)
         ds.attrs["residuals"] = p["residuals"]
         return ds

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
+import warnings
 from typing import Any
 
 import numpy as np
@@ -62,6 +64,17 @@ def _data(phi: Any, eta_r: Any) -> tuple[np.ndarray, np.ndarray]:
             f"fit: eta_r = {float(y[bad][0])!r} (at phi = {float(x[bad][0])!r}) is not allowed; "
             "every measured relative viscosity must be finite and > 0 (the fit is on ln eta_r)."
         )
+    low = y < 1.0
+    if low.any():
+        import warnings
+
+        from solderpaste.core.fitting import FitWarning
+
+        warnings.warn(
+            f"fit: eta_r < 1 at {int(low.sum())} of {y.size} points (e.g. eta_r = "
+            f"{float(y[low][0])!r} at phi = {float(x[low][0])!r}): a suspension is no less "
+            "viscous than its liquid; were absolute viscosities given instead of relative "
+            "ones? Divide them by the liquid's viscosity.", FitWarning, stacklevel=3)
     return x, y
 
 
@@ -70,7 +83,7 @@ def _clip_start(x0: float, lo: float, hi: float) -> float:
     return min(max(x0, lo), hi)
 
 
-def fit(model, phi, eta_r, *, free, phi_m=None):
+def fit(model, phi, eta_r, *, free, phi_m=None, max_nfev=None):
     """Least-squares fit of a viscosity model's parameters to measured relative viscosity.
 
     Minimises ``sum (ln eta_r,measured - ln eta_r,model)^2`` (multiplicative measurement
@@ -91,6 +104,9 @@ def fit(model, phi, eta_r, *, free, phi_m=None):
     phi_m : float [1], optional
         The maximum solid fraction: fixed value when ``"phi_m"`` is not free (required then by
         models that use it), starting value when it is (default ``1.05 max(phi)``, at most 1).
+        Given to a model that does not use it (e.g. Einstein's), it is ignored with a warning.
+    max_nfev : int, optional
+        Most residual evaluations of the optimiser (default: scipy's, ``100 p``).
 
     Returns
     -------
@@ -98,12 +114,26 @@ def fit(model, phi, eta_r, *, free, phi_m=None):
         Dimension ``observation``: ``solid_fraction``, ``relative_viscosity`` (measured),
         ``fitted_relative_viscosity`` and ``residual`` (``ln`` measured minus ``ln`` fitted).
         Dimension ``parameter`` (string coordinate of the free names, and its twin
-        ``parameter2``): ``estimate``, ``standard_error`` and ``covariance``. The covariance is
-        ``s^2 (J^T J)^-1`` from the Jacobian ``J`` of the residuals at the solution with
-        ``s^2 = SSR/(m - p)``; it is NaN where ``J`` is rank-deficient (a parameter the data
-        do not determine). Attributes: the model's provenance (``model_kind``,
-        ``model_name``, ``model_parameters`` with the fitted values), ``fixed_parameters``
-        (JSON), ``rms_log_residual``, ``cost``, ``nfev``, ``success`` (0/1), ``message``.
+        ``parameter2``): ``estimate``, ``standard_error``, ``at_bound``, ``covariance`` and
+        ``correlation``. The covariance is ``s^2 (J^T J)^+`` from the Jacobian ``J`` of the
+        residuals at the solution with ``s^2 = SSR/(m - p)``, on the parameters the data
+        determine; NaN only in the rows and columns of one they do not (see
+        :mod:`solderpaste.core.fitting`, which also defines ``at_bound``: 1 where the estimate
+        is on a bound of its range, where its standard error means little). Attributes: the
+        model's provenance (``model_kind``, ``model_name``, ``model_parameters`` with the
+        fitted values), ``fixed_parameters`` (JSON), ``rms_log_residual``, ``cost``, ``nfev``,
+        ``n_observations``, ``degrees_of_freedom`` (``m - p``), ``reduced_chi_square``,
+        ``aic``, ``bic``, ``success`` (0/1: converged *and* stationary), ``message``.
+
+    Warns
+    -----
+    FitConvergenceWarning
+        (:mod:`solderpaste.core.fitting`, a ``SeriesConvergenceWarning``) when the fit did not
+        converge or is not stationary.
+    FitWarning
+        (its base) when a parameter is not determined by the data, a standard error exceeds
+        ten times its estimate, or two estimates are correlated beyond ``|r| > 0.99``; also
+        for ``eta_r < 1`` (absolute viscosities given by mistake?) and an ignored ``phi_m``.
 
     Raises
     ------
@@ -111,7 +141,9 @@ def fit(model, phi, eta_r, *, free, phi_m=None):
         Bad data (shapes differ, non-finite values, ``eta_r <= 0``, solid fractions outside
         the model's domain: ``phi < 0``, ``phi = 0`` for an asymptote such as
         Frankel-Acrivos, ``phi`` at or above the model's maximum solid fraction, ``phi > 1``),
-        unknown or non-float names in ``free``, a model with no float parameter and no
+        unknown or non-float names in ``free``, a numerical setting in ``free`` (Sudduth's
+        ``rtol``), ``phi_m`` and ``crowding_factor`` free together (with ``k`` set the model
+        does not depend on ``phi_m``), a model with no float parameter and no
         ``phi_m`` (nothing to fit), ``phi_m`` missing or outside the data, or no more data
         points than free parameters. The solid fractions are checked before the optimiser
         starts.
@@ -136,7 +168,7 @@ def fit(model, phi, eta_r, *, free, phi_m=None):
     free = list(free)
     specs = {p.name: p for p in model.parameters}
     uses_phi_m = model.uses_max_packing and model._needs_phi_m()
-    allowed = [name for name, p in specs.items() if p.kind == "float"]
+    allowed = [name for name, p in specs.items() if p.kind == "float" and p.fittable]
     allowed += [PHI_M] if uses_phi_m else []
     if not allowed:
         # e.g. a power series: its one parameter is a list, and it has no phi_m
@@ -157,6 +189,10 @@ def fit(model, phi, eta_r, *, free, phi_m=None):
         if not isinstance(name, str) or name not in allowed:
             if name == PHI_M:
                 why = f"{model._owner()} does not depend on phi_m"
+            elif name in specs and specs[name].kind == "float":
+                why = (f"parameter {name!r} of {model._owner()} is a numerical setting "
+                       f"({specs[name].description}), not a property of the suspension; set "
+                       "it on the model instead")
             elif name in specs:
                 why = f"parameter {name!r} of {model._owner()} is not a real number"
             else:
@@ -167,6 +203,14 @@ def fit(model, phi, eta_r, *, free, phi_m=None):
             )
     if len(set(free)) != len(free):
         raise ParameterError(f"fit: free = {free!r} is not allowed; a name is repeated.")
+    if PHI_M in free and "crowding_factor" in free:
+        raise ParameterError(
+            f"fit: free = {free!r} is not allowed; with the crowding factor k set, "
+            f"{model._owner()} does not depend on phi_m (k replaces 1/phi_m), so the data "
+            "cannot determine both. Free one of 'crowding_factor' and 'phi_m'.")
+    if phi_m is not None and (isinstance(phi_m, bool) or not isinstance(phi_m, numbers.Real)):
+        raise ParameterError(f"fit: phi_m = {phi_m!r} is not allowed; the maximum solid "
+                             "fraction must be a real number in (max(phi), 1].")
     m, p = x.size, len(free)
     if m <= p:
         raise ParameterError(
@@ -176,6 +220,7 @@ def fit(model, phi, eta_r, *, free, phi_m=None):
 
     # -- starting point and bounds -------------------------------------------------------------
     phi_max = float(np.max(x))
+    _check_fractions(model, x)
     if uses_phi_m:
         if phi_m is None and PHI_M not in free:
             raise ParameterError(
@@ -190,6 +235,10 @@ def fit(model, phi, eta_r, *, free, phi_m=None):
                     f"be in (max(phi), 1] = ({phi_max!r}, 1]."
                 )
     elif phi_m is not None:
+        from solderpaste.core.fitting import FitWarning
+
+        warnings.warn(f"fit: phi_m = {phi_m!r} is ignored: {model._owner()} does not depend on "
+                      "the maximum solid fraction (leave phi_m out).", FitWarning, stacklevel=2)
         phi_m = float(phi_m)
     _check_domain(model, x, phi_m if uses_phi_m else None, free)
     start, lower, upper = [], [], []
@@ -232,14 +281,15 @@ def fit(model, phi, eta_r, *, free, phi_m=None):
     def residuals(theta):
         return evaluate(theta)[1] - log_y
 
+    from solderpaste.core.fitting import assess, goodness
+
     result = least_squares(residuals, np.array(start), jac="3-point",
                            bounds=(np.array(lower), np.array(upper)), x_scale="jac",
-                           method="trf")
+                           method="trf", max_nfev=max_nfev)
     fitted_model, log_fit = evaluate(result.x)
     res = log_y - log_fit
-    ssr = float(res @ res)
-    s2 = ssr / (m - p)
-    cov = _covariance(result.jac, s2)
+    found = assess(result, free, lower, upper, model._owner())
+    ssr, cov = found["ssr"], found["covariance"]
 
     estimate = result.x.astype(float)
     names = np.array(free, dtype=str)
@@ -262,8 +312,17 @@ def fit(model, phi, eta_r, *, free, phi_m=None):
                          {"long_name": "least-squares estimate of the free parameter"}),
             "standard_error": ("parameter", np.sqrt(np.diag(cov)),
                                {"long_name": "standard error of the estimate"}),
+            "at_bound": ("parameter", found["at_bound"],
+                         {"units": "1", "long_name": "estimate on a bound of its parameter",
+                          "description": "on a bound to 1e-6, or the Gauss-Newton step "
+                                         "heading for one and ending on it, beyond it or "
+                                         "within 2 SE of it"}),
             "covariance": (("parameter", "parameter2"), cov,
-                           {"long_name": "covariance of the estimates, s^2 (J^T J)^-1"}),
+                           {"long_name": "covariance of the estimates, s^2 (J^T J)^+",
+                            "description": "NaN in the rows of a parameter the data do not "
+                                           "determine"}),
+            "correlation": (("parameter", "parameter2"), found["correlation"],
+                            {"units": "1", "long_name": "correlation of the estimates"}),
         },
         coords={"parameter": ("parameter", names, {"long_name": "free parameter"}),
                 "parameter2": ("parameter2", names.copy(), {"long_name": "free parameter"}),
@@ -281,27 +340,32 @@ def fit(model, phi, eta_r, *, free, phi_m=None):
         "rms_log_residual": math.sqrt(ssr / m),
         "cost": float(result.cost),
         "nfev": int(result.nfev),
-        "success": int(bool(result.success)),
-        "message": str(result.message),
+        "n_observations": m,
+        "degrees_of_freedom": m - p,
+        **goodness(ssr, m, p),
+        "success": found["success"],
+        "message": found["message"],
     })
     if uses_phi_m and PHI_M not in free:
         ds.attrs["phi_m"] = phi_m
     return ds
 
 
-def _check_domain(model: ViscosityModel, x: np.ndarray, phi_m: float | None, free) -> None:
-    """Refuse solid fractions outside ``model``'s domain before the optimiser starts.
+def _points(bad: np.ndarray) -> str:
+    """``at index 3`` or ``at indices 0, 4, 7, 9, 12 and 2 more`` (of the flattened data)."""
+    where = np.flatnonzero(bad)
+    listed = ", ".join(str(i) for i in where[:5])
+    more = f" and {where.size - 5} more" if where.size > 5 else ""
+    return f"at ind{'ex' if where.size == 1 else 'ices'} {listed}{more}"
 
-    The domain is ``0 <= phi`` (``0 < phi`` for an asymptote such as Frankel-Acrivos) and
-    ``phi < max_solid_fraction`` (``phi <= 1`` for a model without a divergence). An upper
-    limit that the fit itself moves (``phi_m`` or ``crowding_factor`` free) is kept above the
-    data by the bounds instead.
-    """
+
+def _check_fractions(model: ViscosityModel, x: np.ndarray) -> None:
+    """Refuse solid fractions that no model allows (``phi < 0``, ``phi > 1``; ``phi = 0`` for
+    an asymptote), naming the points, before anything is said of ``phi_m``."""
     owner = model._owner()
     inclusive = model.min_solid_fraction_inclusive
     low = (x < 0.0) if inclusive else (x <= 0.0)
     if low.any():
-        value = float(x[low][0])
         if inclusive:
             why = "a solid fraction cannot be negative"
             advice = "correct or remove those measurements"
@@ -311,34 +375,42 @@ def _check_domain(model: ViscosityModel, x: np.ndarray, phi_m: float | None, fre
             advice = "leave the phi = 0 points out of the fit"
         allowed = "0 <= phi" if inclusive else "0 < phi"
         raise ParameterError(
-            f"fit: phi = {value!r} is not allowed ({int(low.sum())} of {x.size} points); the "
+            f"fit: phi = {float(x[low][0])!r} is not allowed ({int(low.sum())} of {x.size} "
+            f"points), {_points(low)}; the "
             f"measured solid fractions must lie in the domain of {owner}, {allowed}: {why}. "
             f"{advice[0].upper()}{advice[1:]}."
         )
+    high = x > 1.0
+    if high.any():
+        raise ParameterError(
+            f"fit: phi = {float(x[high][0])!r} is not allowed ({int(high.sum())} of {x.size} "
+            f"points), {_points(high)}; the measured solid fractions must lie in the domain of "
+            f"{owner}, phi <= 1: a solid fraction cannot exceed 1; correct or remove those "
+            "measurements (were they given in per cent?)."
+        )
+
+
+def _check_domain(model: ViscosityModel, x: np.ndarray, phi_m: float | None, free) -> None:
+    """Refuse solid fractions outside ``model``'s domain before the optimiser starts.
+
+    ``phi < max_solid_fraction`` (the bounds ``0 <= phi <= 1`` are checked first, by
+    :func:`_check_fractions`). An upper
+    limit that the fit itself moves (``phi_m`` or ``crowding_factor`` free) is kept above the
+    data by the bounds instead.
+    """
+    owner = model._owner()
     if PHI_M in free or "crowding_factor" in free:
         return
     limit = model.max_solid_fraction(phi_m)
     if limit is None:
-        high, allowed = x > 1.0, "phi <= 1"
-        advice = "a solid fraction cannot exceed 1; correct or remove those measurements"
-    else:
-        limit = float(limit)
-        high, allowed = x >= limit, f"phi < {limit!r} (the model's maximum solid fraction)"
-        advice = ("put 'crowding_factor' in free or lower it" if model.params.get(
-            "crowding_factor") is not None else "give a larger phi_m or put 'phi_m' in free")
+        return  # phi <= 1 is checked by _check_fractions
+    limit = float(limit)
+    high, allowed = x >= limit, f"phi < {limit!r} (the model's maximum solid fraction)"
+    advice = ("put 'crowding_factor' in free or lower it" if model.params.get(
+        "crowding_factor") is not None else "give a larger phi_m or put 'phi_m' in free")
     if high.any():
         raise ParameterError(
             f"fit: phi = {float(x[high][0])!r} is not allowed ({int(high.sum())} of {x.size} "
             f"points); the measured solid fractions must lie in the domain of {owner}, "
             f"{allowed}: {advice}."
         )
-
-
-def _covariance(jac: np.ndarray, s2: float) -> np.ndarray:
-    """``s2 (J^T J)^-1`` through the SVD of ``J``; NaN when ``J`` is rank-deficient."""
-    p = jac.shape[1]
-    _, sv, vt = np.linalg.svd(jac, full_matrices=False)
-    if sv.size == 0 or sv[-1] <= sv[0] * max(jac.shape) * np.finfo(float).eps:
-        return np.full((p, p), np.nan)
-    vs = vt.T / sv
-    return s2 * (vs @ vs.T)

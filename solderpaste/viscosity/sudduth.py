@@ -159,7 +159,7 @@ class SudduthModel(CrowdingFactorMixin, ViscosityModel):
                   "crowding factor k; the viscosity diverges at phi = 1/k (unset: k = 1/phi_m)",
                   low=1.0, optional=True),
         Parameter("rtol", 1e-10, "1", "relative tolerance of the integrator",
-                  low=1e-13, high=1e-2),
+                  low=1e-13, high=1e-2, fittable=False),
         Parameter("method", "DOP853", "", "scipy.integrate.solve_ivp method", kind="str",
                   choices=("DOP853", "RK45", "Radau", "LSODA")),
     )
