@@ -124,8 +124,11 @@ def test_the_fit_figure_dashes_an_unconverged_curve_and_says_so(runaway):
 
     ds, _ = runaway
     lines = {ln.get_label(): ln.get_linestyle() for ln in plot_flow_curve_fit(ds).axes[0].lines}
-    assert lines["casson fitted"] == "-"
-    assert lines["cross fitted (not converged)"] == "--"
+    # (the labels go on with the fitted values and the rms)
+    casson = [style for label, style in lines.items() if label.startswith("casson fitted")]
+    cross = [style for label, style in lines.items() if label.startswith("cross fitted")]
+    assert casson == ["-"] and cross == ["--"]
+    assert any(label.startswith("cross fitted (not converged)") for label in lines)
 
 
 # -- 2. viscosity studies: each model's own phi_m ---------------------------------------------

@@ -17,7 +17,8 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-__all__ = ["EmptyFigureWarning", "PLOT_VARIABLES", "check_plot_requests", "draw",
+__all__ = ["EmptyFigureWarning", "PLOT_DIMENSIONS", "PLOT_VARIABLES", "check_plot_requests",
+           "draw",
            "missing_plot_variables", "plot_variables", "save_figures"]
 
 
@@ -138,11 +139,36 @@ PLOT_VARIABLES: dict[str, tuple[tuple[str, ...], ...]] = {
 }
 
 
+#: The dimensions a built-in figure draws along, by its target ``"module:function"``, where
+#: a Dataset lacking one (a selection such as ``ds.isel(seed=0)`` drops it) cannot be drawn:
+#: :func:`draw` refuses it, naming the dimension. Figures not listed are not checked.
+PLOT_DIMENSIONS: dict[str, tuple[str, ...]] = {
+    "solderpaste.plot.microstructure:plot_neighbours": (
+        "distribution", "seed", "neighbour_threshold"),
+    "solderpaste.plot.microstructure:plot_powder_viscosity": ("model", "distribution", "phi"),
+    "solderpaste.plot.microstructure:plot_powder_ratios": (
+        "model", "compare_phi", "numerator", "denominator"),
+    "solderpaste.plot.microstructure:plot_design_map": ("size_ratio", "large_fraction"),
+    "solderpaste.plot.viscosity:plot_viscosity_curves": ("model", "phi"),
+    "solderpaste.plot.viscosity:plot_viscosity_ratio": (
+        "model", "phi", "powder", "numerator", "denominator"),
+    "solderpaste.plot.viscosity:plot_work_precision": ("n",),
+}
+
+
 def _study(ds_or_name: Any) -> type:
+    from solderpaste.core.errors import ParameterError
     from solderpaste.core.registry import get_registry
 
-    name = ds_or_name if isinstance(ds_or_name, str) else ds_or_name.attrs.get(
-        "solderpaste_study")
+    if isinstance(ds_or_name, str):
+        name = ds_or_name
+    else:
+        name = getattr(ds_or_name, "attrs", {}).get("solderpaste_study")
+        if name is None:
+            raise ParameterError(
+                "the Dataset has no 'solderpaste_study' attribute: it is not a Dataset a "
+                "solderpaste study wrote (or the attribute was lost); draw the Dataset "
+                "solderpaste.run returned or one read with solderpaste.io.open_study.")
     return get_registry().load_class("study", str(name))
 
 
@@ -262,12 +288,46 @@ def _drew_nothing(fig) -> bool:
     return True
 
 
+def _dimension_refusal(study: type, name: str, ds) -> str | None:
+    """Why figure ``name`` cannot be drawn from ``ds`` for its dimensions: one it draws along
+    (:data:`PLOT_DIMENSIONS`) is missing, or one of the variables it draws is empty; ``None``
+    where the dimensions are fine."""
+    target = study.plots[name]
+    needed = PLOT_DIMENSIONS.get(target, ())
+    lacking = [d for d in needed if d not in ds.dims]
+    if lacking:
+        return (f"study {study.name!r} cannot draw figure {name!r}: the Dataset lacks the "
+                f"dimension{'s' if len(lacking) > 1 else ''} {_quoted(lacking)} (the figure "
+                f"draws along {_quoted(needed)}); draw the Dataset the study wrote, not a "
+                f"selection of one value (ds.isel({lacking[0]}=0) drops the dimension, "
+                f"ds.isel({lacking[0]}=[0]) keeps it).")
+    drawn = {n for alt in (PLOT_VARIABLES.get(target) or ()) for n in alt if n in ds}
+    empty = sorted({d for n in drawn for d in ds[n].dims if ds.sizes[d] == 0})
+    if empty:
+        return (f"study {study.name!r} cannot draw figure {name!r}: the Dataset's "
+                f"dimension{'s' if len(empty) > 1 else ''} {_quoted(empty)} "
+                f"{'are' if len(empty) > 1 else 'is'} empty (no values); run the scene with "
+                f"at least one value of {_quoted(empty, 'and')}, or do not select them all "
+                "away.")
+    return None
+
+
+#: numpy's warnings about reductions over NaN or empty data, which a figure of all-NaN values
+#: would otherwise leak: such a figure is reported once by :class:`EmptyFigureWarning`.
+_REDUCTION_WARNINGS = (r"All-NaN (slice|axis) encountered", r"Mean of empty slice",
+                       r"Degrees of freedom <= 0", r"invalid value encountered in")
+
+
 def draw(ds, name: str | None = None):
     """Draw the study figure ``name`` (default: the study's first) from ``ds``; a Figure.
 
     Raises :class:`~solderpaste.core.errors.ParameterError` naming the figure, the study and
-    the variables to add to ``[outputs] variables`` where ``ds`` lacks what the figure draws;
-    warns with :class:`EmptyFigureWarning` where the figure comes out empty all the same.
+    the variables to add to ``[outputs] variables`` where ``ds`` lacks what the figure draws,
+    where ``ds`` has no ``solderpaste_study`` attribute (not a study's Dataset), where it
+    lacks a dimension the figure draws along (:data:`PLOT_DIMENSIONS`) or where one of the
+    variables the figure draws is empty; numpy's warnings about all-NaN or empty reductions
+    are silenced; warns with :class:`EmptyFigureWarning` where the figure comes out empty all
+    the same.
     """
     import warnings
 
@@ -278,11 +338,17 @@ def draw(ds, name: str | None = None):
     name = _figure_name(study, name)
     if missing_plot_variables(study, name, ds.variables):
         raise ParameterError(_refusal(study, name, ds.variables, "the Dataset"))
+    refusal = _dimension_refusal(study, name, ds)
+    if refusal:
+        raise ParameterError(refusal)
     import matplotlib.pyplot as plt
 
     before = set(plt.get_fignums())
     try:
-        fig = _import_object(study.plots[name])(ds)
+        with warnings.catch_warnings():
+            for message in _REDUCTION_WARNINGS:
+                warnings.filterwarnings("ignore", message=message, category=RuntimeWarning)
+            fig = _import_object(study.plots[name])(ds)
     except KeyError as exc:  # a figure PLOT_VARIABLES does not know reads what is not there
         for number in set(plt.get_fignums()) - before:
             plt.close(number)

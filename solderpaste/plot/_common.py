@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-__all__ = ["axis_label", "not_computed"]
+__all__ = ["axis_label", "label_sparse_log", "not_computed", "place_legend",
+           "plain_log_ticks"]
 
 
 def axis_label(var, units: str | None = None) -> str:
@@ -15,3 +16,58 @@ def not_computed(ax, *names: str) -> None:
     ax.text(0.5, 0.5, "not computed: add " + ", ".join(repr(n) for n in names)
             + "\nto [outputs] variables", ha="center", va="center", transform=ax.transAxes)
     ax.set_axis_off()
+
+
+def plain_log_ticks(axis, decades: float = 2.0) -> None:
+    """Plain numbers (50, 60, 90, not 5x10^1) on a log ``axis`` (``ax.xaxis`` or ``ax.yaxis``)
+    spanning at most ``decades`` decades, the minor ticks labelled too where the axis spans
+    less than one decade (it may hold no major tick); a wider axis keeps its powers of ten."""
+    import math
+
+    from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
+
+    low, high = sorted(axis.get_view_interval())
+    if not (low > 0 and math.isfinite(high)) or math.log10(high / low) > decades:
+        axis.set_minor_formatter(NullFormatter())  # the labelled minor ticks overlap
+        return
+    plain = ScalarFormatter()
+    plain.set_scientific(False)
+    axis.set_major_formatter(plain)
+    if math.log10(high / low) < 1.0:
+        axis.set_minor_locator(LogLocator(subs="all"))
+        minor = ScalarFormatter()
+        minor.set_scientific(False)
+        axis.set_minor_formatter(minor)
+    else:
+        axis.set_minor_formatter(NullFormatter())
+
+
+def place_legend(ax, handles=None, labels=None, *, most_inside: int = 4, fontsize=7, **kwargs):
+    """The legend of ``ax`` where it covers no data: ``loc="best"`` for at most
+    ``most_inside`` entries, else outside the axes, to their right. Returns the legend
+    (``None`` where there is nothing to list)."""
+    if handles is None:
+        handles, labels = ax.get_legend_handles_labels()
+    if not handles:
+        return None
+    if len(handles) <= most_inside:
+        return ax.legend(handles, labels, loc="best", fontsize=fontsize, **kwargs)
+    return ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                     borderaxespad=0.0, fontsize=fontsize, **kwargs)
+
+
+def label_sparse_log(axis, decades: float = 2.0) -> None:
+    """Plain labels on the minor ticks 2, 3 and 5 of a log ``axis`` spanning at most
+    ``decades`` decades (30-300 Hz otherwise shows the one power of ten 100 alone); call it
+    after :func:`plain_log_ticks`. A wider axis is left as it is."""
+    import math
+
+    from matplotlib.ticker import LogLocator, ScalarFormatter
+
+    low, high = sorted(axis.get_view_interval())
+    if not (low > 0 and math.isfinite(high)) or math.log10(high / low) > decades:
+        return
+    axis.set_minor_locator(LogLocator(subs=(2.0, 3.0, 5.0)))
+    minor = ScalarFormatter()
+    minor.set_scientific(False)
+    axis.set_minor_formatter(minor)

@@ -11,6 +11,48 @@ __all__ = ["plot_force_balance", "plot_force_ratio", "plot_lubrication_accuracy"
 
 _STYLES = ("-", "--", ":", "-.")
 
+#: The force ratios the thesis reads off its Figure 6.14 (epsilon = 0.15), each
+#: (alpha, f_par, f_perp): "if alpha equals 0.9 ... f_par is about 0.88 and f_perp is about
+#: 0.92, and if alpha equals 0.8, then f_par is about 0.64 and f_perp is about 0.74"
+#: (thesis section 6.2.2 B, the text below Figure 6.14).
+THESIS_FIGURE_6_14 = {"gap_ratio": 0.15, "section": "6.2.2 B",
+                      "points": ((0.9, 0.88, 0.92), (0.8, 0.64, 0.74))}
+
+#: The legend entry of the parts of a curve outside its model's declared range.
+_BEYOND = "beyond the declared range (dotted)"
+
+
+def _in_range(ds, at, shape):
+    """``within_declared_range`` at ``at`` as booleans (all True where the Dataset lacks it)."""
+    import numpy as np
+
+    if "within_declared_range" not in ds:
+        return np.ones(shape, dtype=bool)
+    return np.asarray(ds["within_declared_range"].sel(at).values, dtype=bool).reshape(shape)
+
+
+def _split_plot(ax, x, y, inside, style, **kw):
+    """Plot ``y`` against ``x``: solid style where ``inside``, dotted and faded outside (the
+    dotted part joins its solid neighbour). Returns whether any point was outside."""
+    import numpy as np
+
+    y = np.asarray(y, dtype=float)
+    ax.plot(x, np.where(inside, y, np.nan), style, **kw)
+    if inside.all():
+        return False
+    outside = ~inside  # widened by a point each side, so the dotted part joins the solid one
+    outside[1:] |= ~inside[:-1]
+    outside[:-1] |= ~inside[1:]
+    kw = {k: v for k, v in kw.items() if k not in ("label", "alpha")}
+    ax.plot(x, np.where(outside, y, np.nan), ":", alpha=0.6, **kw)
+    return True
+
+
+def _not_shown_note(ax, count, what="points"):
+    if count:
+        ax.text(0.01, 0.01, f"{count} {what} undefined (NaN) or <= 0: not shown",
+                transform=ax.transAxes, fontsize=6, va="bottom", ha="left", color="0.3")
+
 
 def _finish(fig, ax, ds, legend_size=7):
     ax.grid(True, which="both", alpha=0.3)
@@ -24,52 +66,137 @@ def _finish(fig, ax, ds, legend_size=7):
 def plot_lubrication_accuracy(ds):
     """|Relative error| of each asymptote against the scaled gap (log-log), squeeze and shear
     side by side; one colour per model, one line style per size ratio (the first, middle and
-    last). Dotted grey: 1 %."""
+    last). Dotted grey: 1 %.
+
+    The grey band is the accuracy of the exact reference (``exact_relative_error_estimate``,
+    its largest over the size ratios drawn): an error inside it is below what the reference
+    resolves and is drawn grey. Parts of a curve outside its model's declared range
+    (``within_declared_range`` 0) are dotted; a model whose errors equal another's to 1e-12
+    shares that model's legend entry; a note counts the points not shown (NaN or 0).
+    """
     import matplotlib.pyplot as plt
     import numpy as np
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True)
     lams = ds["size_ratio"].values
     pick = sorted({0, len(lams) // 2, len(lams) - 1})
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    labelled = "squeeze" if "squeeze_relative_error" in ds else "shear"  # one legend
+    gap = ds["gap"].values
+    band = None
+    if "exact_relative_error_estimate" in ds:
+        band = np.nanmax(np.abs(ds["exact_relative_error_estimate"].isel(
+            size_ratio=pick).values), axis=1)
+    notes, beyond = {}, False
     for ax, which in zip(axes, ("squeeze", "shear")):
         if f"{which}_relative_error" not in ds:
             _missing(ax, f"{which}_relative_error")
             continue
         var = ds[f"{which}_relative_error"]
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        if band is not None:
+            ax.fill_between(gap, np.full_like(band, 1e-300), band, color="0.85", lw=0,
+                            zorder=0)
+        hidden, drawn = 0, []
         for m, model in enumerate(ds["model"].values):
+            err_m = np.abs(var.sel(model=model).values)
+            same = next((k for k, e in drawn if np.allclose(e, err_m, rtol=1e-12, atol=0,
+                                                            equal_nan=True)), None)
+            drawn.append((m, err_m))
+            # a curve equal to an earlier model's is drawn wide and faint beneath it
+            wide = {} if same is None else {"lw": 4.0, "alpha": 0.35, "zorder": 1}
+            if same is not None:
+                notes.setdefault(m, []).append(f"{which} = {ds['model'].values[same]}")
+            colour = colours[m % len(colours)]
             for s, li in enumerate(pick):
-                err = np.abs(var.sel(model=model).isel(size_ratio=li).values)
-                ax.loglog(ds["gap"].values, np.where(err > 0, err, np.nan),
-                          _STYLES[s % len(_STYLES)], color=colours[m % len(colours)],
-                          label=f"{model}, lam={lams[li]:g}" if labelled == which else None)
+                err = err_m[:, li]
+                shown = np.isfinite(err) & (err > 0)
+                hidden += int((~shown).sum())
+                y = np.where(shown, err, np.nan)
+                inside = _in_range(ds, {"model": model}, err_m.shape)[:, li]
+                resolved = y if band is None else np.where(y >= band, y, np.nan)
+                beyond |= _split_plot(ax, gap, resolved, inside, _STYLES[s % len(_STYLES)],
+                                      color=colour, **wide)
+                if band is not None:  # below the reference's accuracy: grey
+                    below = np.where(y < band, y, np.nan)
+                    ax.plot(gap, below, _STYLES[s % len(_STYLES)], color="0.6", lw=1)
         ax.axhline(0.01, color="grey", ls=":", lw=0.8)
+        _not_shown_note(ax, hidden)
         ax.set_xlabel(_label(ds["gap"]))
         ax.set_ylabel(f"|{_label(var)}|")
         ax.set_title(f"{which} ({'X11A' if which == 'squeeze' else 'Y11A'})", fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
-    axes[0 if labelled == "squeeze" else 1].legend(fontsize=6, ncol=2)
+    entries = [(Line2D([], [], color=colours[m % len(colours)]),
+                f"{model}" + (f" ({'; '.join(notes[m])}: wide line)" if m in notes else ""))
+               for m, model in enumerate(ds["model"].values)]
+    entries += [(Line2D([], [], color="k", ls=_STYLES[s % len(_STYLES)]),
+                 f"size ratio {lams[li]:g}") for s, li in enumerate(pick)]
+    if band is not None:
+        entries.append((Patch(color="0.85"), "reference accuracy (errors below it grey)"))
+    if beyond:
+        entries.append((Line2D([], [], color="k", ls=":", alpha=0.6), _BEYOND))
+    axes[1].legend(*zip(*entries), fontsize=6, loc="center left", bbox_to_anchor=(1.02, 0.5))
+    errors = np.abs(np.concatenate([np.ravel(ds[f"{w}_relative_error"].values)
+                                    for w in ("squeeze", "shear") if f"{w}_relative_error" in ds]))
+    errors = errors[np.isfinite(errors) & (errors > 0)]
+    if errors.size:  # the axis is the errors'; the band is cut to it
+        axes[0].set_ylim(bottom=errors.min() / 3.0, top=errors.max() * 3.0)
     fig.suptitle(ds.attrs.get("title", ""), fontsize=10)
     fig.tight_layout()
     return fig
 
 
 def plot_resistance_work_precision(ds):
-    """Largest relative error against wall time (log-log), one line per function and size
-    ratio, marked by the number of terms."""
+    """Work and precision against the number of terms of the series, one line per function
+    and size ratio. Left (log-log): the largest relative error (solid, filled) and its
+    convergence estimate (``max_error_estimate``, dotted, open); grey dash-dotted: the
+    reference's own estimate (``reference_error_estimate``, largest over the size ratios)
+    per function. Right: the wall time, whose sub-millisecond values are close to the
+    timer's resolution (drawn against the error they zig-zag)."""
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    fig, (ax, right) = plt.subplots(1, 2, figsize=(11, 4.6), sharex=True)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    terms = ds["terms"].values
+    c = 0
     for f, function in enumerate(ds["function"].values):
         for lam in ds["size_ratio"].values:
             sub = ds.sel(function=function, size_ratio=lam)
-            ax.loglog(sub["wall_time"].values, sub["max_relative_error"].values,
-                      "o" + _STYLES[f % len(_STYLES)], ms=3,
-                      label=f"{function}, lam = {lam:g}")
-    ax.set_xlabel(_label(ds["wall_time"]))
+            colour = colours[c % len(colours)]
+            c += 1
+            style = "o" + _STYLES[f % len(_STYLES)]
+            ax.loglog(terms, sub["max_relative_error"].values, style, ms=3, color=colour,
+                      label=f"{function}, size ratio {lam:g}")
+            if "max_error_estimate" in ds:
+                ax.loglog(terms, sub["max_error_estimate"].values, ":", marker="o", ms=3,
+                          fillstyle="none", color=colour, lw=0.8)
+            right.loglog(terms, sub["wall_time"].values, style, ms=3, color=colour)
+        if "reference_error_estimate" in ds:
+            ax.axhline(float(ds["reference_error_estimate"].sel(function=function).max()),
+                       color="0.5", ls=_STYLES[f % len(_STYLES)], lw=0.8)
+    if "max_error_estimate" in ds:
+        ax.plot([], [], "k:", marker="o", ms=3, fillstyle="none", lw=0.8,
+                label="convergence estimate (dotted, open)")
+    if "reference_error_estimate" in ds:
+        ax.plot([], [], color="0.5", lw=0.8,
+                label=f"reference estimate ({ds.attrs.get('reference_terms', '?')} terms; "
+                      "grey, the function's style)")
+    for a in (ax, right):
+        a.set_xlabel(_label(ds["terms"]))
+        a.grid(True, which="both", alpha=0.3)
+        a.set_xticks(terms, [str(t) for t in terms])
+        a.xaxis.set_minor_formatter(plt.NullFormatter())
     ax.set_ylabel(_label(ds["max_relative_error"]))
-    return _finish(fig, ax, ds)
+    right.set_ylabel(_label(ds["wall_time"]))
+    right.set_title("wall time (sub-millisecond: near the timer's resolution)", fontsize=9)
+    ax.set_title("error and its estimates", fontsize=9)
+    fig.legend(*ax.get_legend_handles_labels(), fontsize=6, loc="center left",
+               bbox_to_anchor=(1.0, 0.5))
+    fig.suptitle(ds.attrs.get("title", ""), fontsize=10)
+    fig.tight_layout()
+    return fig
 
 
 def _ratios(ds):
@@ -82,8 +209,11 @@ def _ratios(ds):
 
 def plot_force_ratio(ds):
     """Figure 6.14: the force ratios f_par and f_perp against the size ratio alpha, one line
-    style per ratio, one colour per model (and gap ratio)."""
+    style per ratio, one colour per model (and gap ratio); markers on the points where alpha
+    has few values. Where the Dataset holds the thesis' gap ratio (0.15), the values the
+    thesis reads off its figure (:data:`THESIS_FIGURE_6_14`) are drawn as black markers."""
     import matplotlib.pyplot as plt
+    import numpy as np
 
     along, across = _ratios(ds)
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
@@ -92,15 +222,24 @@ def plot_force_ratio(ds):
     gaps = list(ds["gap_ratio"].values)
     if len(gaps) > 3:  # a fine epsilon grid (Figures 6.12, 6.13's scene): three of them here
         gaps = [gaps[0], gaps[len(gaps) // 2], gaps[-1]]
+    alpha = ds["size_ratio"].values
+    marker = "o" if alpha.size <= 8 else ""
     for model in ds["model"].values:
         for eps in gaps:
             at = {"model": model, "gap_ratio": eps}
             tag = f"{model}, epsilon = {eps:g}"
-            ax.plot(ds["size_ratio"].values, along.sel(at).values, "-",
+            ax.plot(alpha, along.sel(at).values, "-" + marker, ms=4,
                     color=colours[c % len(colours)], label=f"f_par, {tag}")
-            ax.plot(ds["size_ratio"].values, across.sel(at).values, "--",
+            ax.plot(alpha, across.sel(at).values, "--" + marker, ms=4, fillstyle="none",
                     color=colours[c % len(colours)], label=f"f_perp, {tag}")
             c += 1
+    thesis = THESIS_FIGURE_6_14
+    if any(np.isclose(e, thesis["gap_ratio"]) for e in gaps):
+        a, f_par, f_perp = np.array(thesis["points"]).T
+        where = f"thesis (section {thesis['section']}, epsilon = {thesis['gap_ratio']:g})"
+        ax.plot(a, f_par, "kD", ms=7, label=f"f_par, {where}", zorder=5)
+        ax.plot(a, f_perp, "ks", ms=7, fillstyle="none", mew=1.5, label=f"f_perp, {where}",
+                zorder=5)
     ax.set_xlabel(_label(ds["size_ratio"]))
     ax.set_ylabel("force ratio [1]")
     return _finish(fig, ax, ds)
@@ -132,6 +271,8 @@ def plot_pair_forces(ds):
                 ax.plot(eps, unequal.values, _STYLES[1 + a % 3] + ("o" if eps.size == 1 else ""),
                         color=colour, label=f"{model}, alpha = {alpha:g}")
         ax.set_yscale("log")
+        ax.set_title("Figure 6.12: along the line of centres" if kind == "along" else
+                     "Figure 6.13: across the line of centres", fontsize=9)
         ax.set_xlabel(_label(ds["gap_ratio"]))
         ax.set_ylabel(f"F_{'par' if kind == 'along' else 'perp'}/(pi eta u r) [1]")
         ax.grid(True, which="both", alpha=0.3)
@@ -142,20 +283,32 @@ def plot_pair_forces(ds):
 
 
 def _plot_ratios_against_gap(ds):
+    """The ratios against the gap ratio, one colour per alpha, one marker per model; with a
+    single gap ratio there is no curve against it: the ratios are drawn against alpha at that
+    gap, and the title says so."""
     import matplotlib.pyplot as plt
 
+    if ds.sizes["gap_ratio"] == 1:
+        fig = plot_force_ratio(ds)
+        eps = float(ds["gap_ratio"].values[0])
+        fig.axes[0].set_title(f"one gap ratio only (epsilon = {eps:g}): the ratios against "
+                              "alpha, not against epsilon", fontsize=8)
+        return fig
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     alphas = [a for a in ds["size_ratio"].values if a != 1.0]
     if len(alphas) > 3:
         alphas = [alphas[0], alphas[len(alphas) // 2], alphas[-1]]
-    marker = "o" if ds.sizes["gap_ratio"] == 1 else ""
-    for model in ds["model"].values:
-        for alpha in alphas:
+    markers = ("", "o", "s", "^")
+    for m, model in enumerate(ds["model"].values):
+        for k, alpha in enumerate(alphas):
             at = {"model": model, "size_ratio": alpha}
-            ax.plot(ds["gap_ratio"].values, ds["force_ratio_along"].sel(at).values, "-" + marker,
-                    label=f"f_par, {model}, alpha = {alpha:g}")
-            ax.plot(ds["gap_ratio"].values, ds["force_ratio_across"].sel(at).values,
-                    "--" + marker, label=f"f_perp, {model}, alpha = {alpha:g}")
+            style = dict(color=colours[k % len(colours)], marker=markers[m % len(markers)],
+                         ms=3, markevery=max(1, ds.sizes["gap_ratio"] // 8))
+            ax.plot(ds["gap_ratio"].values, ds["force_ratio_along"].sel(at).values, "-",
+                    label=f"f_par, {model}, alpha = {alpha:g}", **style)
+            ax.plot(ds["gap_ratio"].values, ds["force_ratio_across"].sel(at).values, "--",
+                    label=f"f_perp, {model}, alpha = {alpha:g}", **style)
     ax.set_xlabel(_label(ds["gap_ratio"]))
     ax.set_ylabel("force ratio [1]")
     return _finish(fig, ax, ds, legend_size=6)
@@ -163,26 +316,58 @@ def _plot_ratios_against_gap(ds):
 
 def plot_wall_resistance(ds):
     """Parallel (solid) and normal (dashed) resistance of a wall on a sphere against the gap
-    ratio (log-log), one colour per model."""
+    ratio (log-log), one colour per model. Parts outside a model's declared range
+    (``within_declared_range`` 0) are dotted and faded, and a (3.7) ratio computed there says
+    so; a curve equal to an earlier model's is drawn wide and faint beneath it and its legend
+    entry says which; a note counts the values <= 0 (not on a log axis)."""
     import matplotlib.pyplot as plt
+    import numpy as np
 
-    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    fig, ax = plt.subplots(figsize=(9.6, 4.8))
+    ax.set_xscale("log")
+    ax.set_yscale("log")
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    eps = ds["gap_ratio"].values
+    layer = ds.attrs.get("reference_gap_ratio")
+    drawn, beyond, hidden = {}, False, []
     for m, model in enumerate(ds["model"].values):
         colour = colours[m % len(colours)]
-        if "parallel_resistance" in ds:
-            ratio = ""
-            if "squeegee_resistance_ratio" in ds:
+        inside = _in_range(ds, {"model": model}, eps.shape)
+        for name, style, kind in (("parallel_resistance", "-", "parallel"),
+                                  ("normal_resistance", "--", "normal")):
+            if name not in ds:
+                continue
+            values = np.asarray(ds[name].sel(model=model).values, dtype=float)
+            label = f"{kind}, {model}"
+            if kind == "parallel" and "squeegee_resistance_ratio" in ds:
                 value = float(ds["squeegee_resistance_ratio"].sel(model=model))
-                ratio = f" ((3.7) ratio {value:.3f})"
-            ax.loglog(ds["gap_ratio"].values, ds["parallel_resistance"].sel(model=model).values,
-                      "-", color=colour, label=f"parallel, {model}{ratio}")
-        if "normal_resistance" in ds:
-            ax.loglog(ds["gap_ratio"].values, ds["normal_resistance"].sel(model=model).values,
-                      "--", color=colour, label=f"normal, {model}")
+                outside = layer is not None and not inside[np.argmin(np.abs(eps - layer))]
+                label += f" ((3.7) ratio {value:.3f}" + (", beyond the declared range)"
+                                                          if outside else ")")
+            same = next((other for other, v in drawn.get(kind, [])
+                         if np.allclose(v, values, rtol=1e-12, equal_nan=True)), None)
+            drawn.setdefault(kind, []).append((model, values))
+            wide = {}
+            if same is not None:
+                wide = {"lw": 4.0, "alpha": 0.35, "zorder": 1}
+                label += f" (= {same}: wide line)"
+            bad = ~(values > 0)
+            if bad.any():
+                hidden.append(f"{kind}, {model}: {int(bad.sum())} value(s) <= 0 from "
+                              f"gap ratio {eps[bad].min():.3g}")
+            beyond |= _split_plot(ax, eps, np.where(bad, np.nan, values), inside, style,
+                                  color=colour, label=label, **wide)
+    if beyond:
+        ax.plot([], [], ":", color="k", alpha=0.6, label=_BEYOND)
+    if hidden:
+        ax.text(0.01, 0.01, "not shown (log axis): " + "; ".join(hidden),
+                transform=ax.transAxes, fontsize=6, va="bottom", color="0.3", wrap=True)
     ax.set_xlabel(_label(ds["gap_ratio"]))
     ax.set_ylabel("resistance F/(6 pi eta a V) [1]")
-    return _finish(fig, ax, ds)
+    _finish(fig, ax, ds)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    fig.tight_layout()
+    return fig
 
 
 def plot_force_balance(ds):

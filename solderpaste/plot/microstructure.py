@@ -5,13 +5,48 @@ from __future__ import annotations
 
 from solderpaste.plot.packing import _figure, _finish, _label, _missing
 
-__all__ = ["plot_design_map", "plot_design_sizes", "plot_gap_distribution", "plot_neighbours",
-           "plot_paste_cross_section", "plot_powder_ratios", "plot_powder_viscosity",
-           "plot_rdf"]
+__all__ = ["THESIS_NEIGHBOURS", "plot_design_map", "plot_design_sizes",
+           "plot_gap_distribution", "plot_neighbours", "plot_paste_cross_section",
+           "plot_powder_ratios", "plot_powder_viscosity", "plot_rdf"]
+
+
+#: The thesis' values of Figures 5.23 and 5.24 (section 5.4.2 A and B), for pastes of solid
+#: fraction 0.5 whose neighbours are the particles closer than 0.3 mean radii: points
+#: (relative standard deviation of the radii, value). The average neighbour number of equal
+#: spheres is "above seven" (a lower bound); the average gap, in mean radii, "increases from
+#: 0.147 to about 0.215" as the standard deviation goes from 0 to 0.477.
+THESIS_NEIGHBOURS: dict[str, object] = {
+    "neighbour_threshold": 0.3,
+    "solid_fraction": 0.5,
+    "mean_neighbour_number": ((0.0, 7.0),),
+    "mean_gap": ((0.0, 0.147), (0.477, 0.215)),
+}
+
+
+def _finish_figure(fig, ds, title: str):
+    """The title and the scene's title over the whole figure (not over its first panel)."""
+    fig.suptitle(title + "\n" + ds.attrs.get("title", ""), fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def _first_packing(ds) -> str:
+    """Which packing the per-particle variables are of: the study keeps the first powder's
+    first seed (``"powder equal, seed 0 (the first of 3 powders x 2 seeds)"``), or ``""``
+    where the Dataset has one packing."""
+    found = [(dim, word) for dim, word in (("distribution", "powder"), ("seed", "seed"))
+             if dim in ds.coords and ds[dim].size > 1]
+    if not found:
+        return ""
+    return (", ".join(f"{word} {ds[dim].values[0]}" for dim, word in found)
+            + " (the first of " + " x ".join(f"{ds[dim].size} {word}s" for dim, word in found)
+            + ")")
 
 
 def plot_paste_cross_section(ds):
-    """The particles of the paste cut by the middle plane z = H/2 (Figure 5.22)."""
+    """The particles of the paste cut by the middle plane z = H/2 (Figure 5.22). The study
+    keeps the particles of its first packing (first powder, first seed): the title says
+    which."""
     import numpy as np
     from matplotlib.patches import Circle, Rectangle
 
@@ -33,13 +68,16 @@ def plot_paste_cross_section(ds):
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
     phi = ds.attrs.get("solid_fraction", float("nan"))
+    which = _first_packing(ds)
     return _finish(fig, ax, ds, f"paste cross-section z = H/2, solid fraction {phi:g}: "
-                   f"{int(cut.sum())} particles cut")
+                   f"{int(cut.sum())} particles cut" + (f"\n{which}" if which else ""))
 
 
 def plot_neighbours(ds):
     """Mean neighbour number and mean gap against the spread of the radii (Figures 5.23,
-    5.24), mean and spread over seeds, one line per neighbour threshold."""
+    5.24), mean and spread over seeds, one line per neighbour threshold; the thesis' values
+    (:data:`THESIS_NEIGHBOURS`) as markers where the Dataset has its threshold, 0.3 mean
+    radii, and its solid fraction, 0.5."""
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
@@ -47,8 +85,11 @@ def plot_neighbours(ds):
     if not all(v in ds for v in need):
         _missing(axes[0], *need)
         axes[1].set_axis_off()
-        return _finish(fig, axes[0], ds, "neighbours")
+        return _finish_figure(fig, ds, "neighbours")
     x = ds["radius_relative_std"].mean("seed").values
+    thesis = (THESIS_NEIGHBOURS["neighbour_threshold"] in ds["neighbour_threshold"].values
+              and abs(float(ds.attrs.get("solid_fraction", THESIS_NEIGHBOURS["solid_fraction"]))
+                      - THESIS_NEIGHBOURS["solid_fraction"]) < 1e-9)
     order = x.argsort()
     for ax, name in zip(axes, ("mean_neighbour_number", "mean_gap")):
         var = ds[name]
@@ -58,10 +99,20 @@ def plot_neighbours(ds):
             spread = v.std("seed").values if v.sizes["seed"] > 1 else 0 * mean
             ax.errorbar(x[order], mean[order], yerr=spread[order], marker="o", capsize=3,
                         label=f"gap < {t:g} mean radii")
+        if thesis:
+            points = THESIS_NEIGHBOURS[name]
+            bound = name == "mean_neighbour_number"
+            ax.plot([p[0] for p in points], [p[1] for p in points], linestyle="none",
+                    marker="^" if bound else "D", markersize=8, markerfacecolor="white",
+                    markeredgecolor="k", zorder=5,
+                    label="thesis (section 5.4.2 A): > 7 for equal spheres, gap < 0.3"
+                    if bound else "thesis (section 5.4.2 B): 0.147 -> 0.215, gap < 0.3")
         ax.set_xlabel(_label(ds["radius_relative_std"]))
         ax.set_ylabel(_label(var))
-        ax.legend(fontsize=8)
-    return _finish(fig, axes[0], ds, "neighbour number and gap (Figures 5.23, 5.24)")
+        low, high = ax.get_ylim()  # headroom for the legend above the points
+        ax.set_ylim(low, high + 0.35 * (high - low))
+        ax.legend(fontsize=7, loc="upper center")
+    return _finish_figure(fig, ds, "neighbour number and gap (Figures 5.23, 5.24)")
 
 
 def plot_gap_distribution(ds):
@@ -118,34 +169,23 @@ def plot_powder_viscosity(ds):
         ax.set_xlabel(_label(ds["phi"]))
         ax.set_ylabel(_label(ds["relative_viscosity"]))
         ax.legend(fontsize=8)
-    return _finish(fig, axes[0][0], ds, "relative viscosity of simulated powders")
+    return _finish_figure(fig, ds, "relative viscosity of simulated powders")
 
 
 def plot_powder_ratios(ds):
     """Ratios of relative viscosity between the powders at the comparison fractions, with
-    their error bars (Table 6.1)."""
-    import numpy as np
+    their error bars, grouped by model and fraction, one colour per pair of powders, on a
+    logarithmic axis where they span more than a factor of five; the thesis' values (Table
+    6.1, :data:`~solderpaste.plot.viscosity.THESIS_TABLE_6_1`) as markers where the powders
+    spread their radii as the thesis' (0, 0.22, 0.30)."""
+    from solderpaste.plot.viscosity import _ratio_bars
 
     fig, ax = _figure((7.5, 4.8))
     if "viscosity_ratio" not in ds:
         _missing(ax, "viscosity_ratio")
         return _finish(fig, ax, ds, "viscosity ratios")
-    labels, values, errors = [], [], []
-    names = list(ds["numerator"].values)
-    for m in ds["model"].values:
-        for phi in ds["compare_phi"].values:
-            for a in range(len(names)):
-                for b in range(a + 1, len(names)):
-                    sel = dict(model=m, compare_phi=phi, numerator=names[a],
-                               denominator=names[b])
-                    labels.append(f"{m}\nphi={phi:g}\n{names[a]}/{names[b]}")
-                    values.append(float(ds["viscosity_ratio"].sel(**sel)))
-                    errors.append(float(ds["viscosity_ratio_error"].sel(**sel))
-                                  if "viscosity_ratio_error" in ds else 0.0)
-    x = np.arange(len(values))
-    ax.bar(x, values, yerr=np.nan_to_num(errors), capsize=3, color="0.7")
-    ax.set_xticks(x, labels, fontsize=5, rotation=90)
-    ax.set_ylabel(_label(ds["viscosity_ratio"]))
+    powders = "distribution" if "distribution" in ds.dims else "numerator"
+    _ratio_bars(ax, ds, powders, "compare_phi")
     return _finish(fig, ax, ds, "viscosity ratios between powders (Table 6.1)")
 
 
@@ -165,15 +205,17 @@ def plot_design_sizes(ds):
         ax.plot(d, ds["size_density"].sel(distribution=lab).values * 1e-6, label=lab + extra)
     lo, hi = (v * 1e6 for v in ds.attrs.get("window", (0.0, 0.0)))
     ax.axvspan(lo, hi, color="0.9", zorder=0)
-    ax.set_xlabel("particle diameter [um]")
-    ax.set_ylabel("number density of the diameter [1/um]")
+    ax.set_xlabel("particle diameter [µm]")
+    ax.set_ylabel("number density of the diameter [1/µm]")
     ax.legend(fontsize=7)
     return _finish(fig, ax, ds, "powders in the size window (Figure 6.10)")
 
 
 def plot_design_map(ds):
-    """The optimiser's grid: viscosity of each mixture, the best marked, the points inside
-    the packing noise outlined."""
+    """The optimiser's grid: viscosity of each mixture against the size ratio, one line per
+    large fraction, the best marked by a star, the points inside the packing noise of the best
+    (``indistinguishable``) outlined by a square; points with no value (NaN) are listed in a
+    note on the axes."""
     import numpy as np
 
     fig, ax = _figure()
@@ -181,16 +223,39 @@ def plot_design_map(ds):
         _missing(ax, "design_viscosity")
         return _finish(fig, ax, ds, "design")
     eta = ds["design_viscosity"]
+    ratios = ds["size_ratio"].values
     for f in ds["large_fraction"].values:
         v = eta.sel(large_fraction=f)
         e = ds["design_viscosity_error"].sel(large_fraction=f) if "design_viscosity_error" \
             in ds else 0 * v
-        ax.errorbar(ds["size_ratio"], v, yerr=np.nan_to_num(e.values), marker="o", capsize=3,
+        ax.errorbar(ratios, v.values, yerr=np.nan_to_num(e.values), marker="o", capsize=3,
                     label=f"large fraction {f:g}")
+    if "indistinguishable" in ds:
+        inside = ds["indistinguishable"].transpose("size_ratio", "large_fraction").values
+        values = eta.transpose("size_ratio", "large_fraction").values
+        i, j = np.nonzero((inside != 0) & np.isfinite(values))
+        if i.size:
+            noise = ds.attrs.get("design_noise")
+            ax.plot(ratios[i], values[i, j], linestyle="none", marker="s", markersize=15,
+                    markerfacecolor="none", markeredgecolor="k", markeredgewidth=1.2,
+                    label="within the packing noise of the lowest"
+                    + (f" (±{float(noise):.3g})" if noise is not None else ""))
     if "best_size_ratio" in ds.attrs:
         ax.plot([ds.attrs["best_size_ratio"]], [ds.attrs["best_viscosity"]], "k*",
                 markersize=14, label="lowest")
+    missing = [f"{r:g}" for r in ratios
+               if not np.isfinite(eta.sel(size_ratio=r).values).any()]
+    partly = [f"{r:g}" for r in ratios if f"{r:g}" not in missing
+              and not np.isfinite(eta.sel(size_ratio=r).values).all()]
+    note = ([f"size ratio {', '.join(missing)}: no value (NaN), not drawn"] if missing else []) \
+        + ([f"size ratio {', '.join(partly)}: some fractions NaN"] if partly else [])
+    if note:
+        ax.text(0.02, 0.02, "\n".join(note), transform=ax.transAxes, fontsize=8,
+                ha="left", va="bottom", color="0.3")
+    label = _label(eta)
+    if "target_phi" in ds.attrs:
+        label = label.replace("target_phi", f"phi = {float(ds.attrs['target_phi']):g}")
     ax.set_xlabel(_label(ds["size_ratio"]))
-    ax.set_ylabel(_label(eta))
-    ax.legend(fontsize=8)
+    ax.set_ylabel(label)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
     return _finish(fig, ax, ds, "two-powder mixtures: viscosity at the target fraction")

@@ -6,7 +6,27 @@ scene did not ask for says so on an empty axis, rather than failing.
 
 from __future__ import annotations
 
-from solderpaste.plot._common import axis_label as _label, not_computed as _missing
+from solderpaste.plot._common import axis_label as _label, not_computed as _missing, place_legend
+
+#: The thesis' packing density of equal spheres, 0.602 (section 5.4.1 A; also the plateau of
+#: Figure 5.16 for many particles, section 5.3.4).
+THESIS_EQUAL_DENSITY = 0.602
+#: The thesis' packing densities against the relative standard deviation of the radii, as
+#: ``(relative std, density)``: 0.602 for equal spheres (section 5.4.1 A), and the maximum
+#: solid fractions 0.62 and 0.63 that section 6.1.3 B reads off Figure 5.18 for 0.22, 0.30.
+THESIS_DENSITY_BY_SPREAD = ((0.0, 0.602), (0.22, 0.62), (0.30, 0.63))
+#: The thesis' mean contact number of equal spheres, 6.04 (section 5.4.1 B, Figure 5.19).
+THESIS_EQUAL_CONTACT_NUMBER = 6.04
+#: Table 5.1 (section 5.4.1): 3000 normal radii, mean 1, standard deviation 0.15 ...
+THESIS_TABLE_5_1_SPREAD = 0.15
+#: ... its packing density ...
+THESIS_TABLE_5_1_DENSITY = 0.6093
+#: ... and its particles per contact number, ``{contacts: particles}`` (1306 counted: the
+#: particles at the packing's surface are left out, section 5.3.4).
+THESIS_TABLE_5_1_CONTACTS = {3: 80, 4: 176, 5: 311, 6: 279, 7: 233, 8: 129, 9: 62, 10: 21,
+                             11: 13, 12: 1, 13: 1}
+#: A relative spread below this is the rounding noise of equal radii, drawn as 0.
+_ZERO_SPREAD = 1e-12
 
 __all__ = [
     "error_with_uncertainty", "plot_contact_histogram", "plot_convergence",
@@ -26,6 +46,54 @@ def _finish(fig, ax, ds, title: str):
     ax.set_title(title + "\n" + ds.attrs.get("title", ""), fontsize=9)
     fig.tight_layout()
     return fig
+
+
+def _models(ds) -> list:
+    """The Dataset's size-distribution models (``distribution_models``), ``[]`` if unknown."""
+    import json
+
+    try:
+        models = json.loads(ds.attrs.get("distribution_models", "[]"))
+    except (TypeError, ValueError):
+        return []
+    return models if isinstance(models, list) else []
+
+
+def _powder_text(ds) -> str:
+    """Which packing a single-packing figure shows: the powder and the seed."""
+    names = []
+    for m in _models(ds):
+        if not isinstance(m, dict):
+            continue
+        name, label = str(m.get("name", "")), str(m.get("label") or m.get("name"))
+        par = m.get("parameters") or {}
+        if label.startswith(name + "(") and par:  # an automatic label: SI parameters
+            label = name + " (" + ", ".join(
+                f"{k} {float(v) * 1e6:g} µm" if isinstance(v, (int, float)) and v < 1e-3
+                else f"{k} {v}" for k, v in par.items()) + ")"
+        names.append(label)
+    powder = ", ".join(names) or str(ds.attrs.get("distribution", "powder ?"))
+    seed = ds.attrs.get("solderpaste_seed")
+    return f"{powder}, seed {seed}" if seed is not None else powder
+
+
+def _reproduces_table_5_1(ds) -> bool:
+    """Whether the packing is Table 5.1's: one normal powder of relative spread 0.15."""
+    models = _models(ds)
+    if len(models) != 1 or not isinstance(models[0], dict) or models[0].get("name") != "normal":
+        return False
+    par = models[0].get("parameters", {})
+    try:
+        spread = float(par["std"]) / float(par["mean"])
+    except (KeyError, TypeError, ValueError, ZeroDivisionError):
+        return False
+    return abs(spread - THESIS_TABLE_5_1_SPREAD) < 0.01
+
+
+def _length_scale(var) -> tuple[float, str]:
+    """``(factor, unit)`` to draw a length variable in: µm for metres, else as it is."""
+    units = var.attrs.get("units", "")
+    return (1e6, "µm") if units == "m" else (1.0, units or "1")
 
 
 # -- the packing study------------------------------------------------------------------------------
@@ -56,36 +124,70 @@ def plot_cross_section(ds):
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
     rho = float(ds["packing_density"]) if "packing_density" in ds else float("nan")
-    return _finish(fig, ax, ds, f"cross-section z = H/2: {int(cut.sum())} particles cut, "
-                   f"packing density {rho:.4f}")
+    thesis = (f" (thesis Table 5.1: {THESIS_TABLE_5_1_DENSITY:.4f})"
+              if _reproduces_table_5_1(ds) else "")
+    return _finish(fig, ax, ds, f"cross-section z = H/2 of {_powder_text(ds)}: "
+                   f"{int(cut.sum())} particles cut,\npacking density {rho:.4f}{thesis}")
 
 
 def plot_contact_histogram(ds):
-    """Percentage of particles with each contact number (Figure 5.20)."""
+    """Percentage of particles with each contact number (Figure 5.20); for Table 5.1's packing
+    (normal radii of relative spread 0.15) the thesis' percentages as markers."""
     fig, ax = _figure()
     if "contact_frequency" not in ds:
         _missing(ax, "contact_frequency")
         return _finish(fig, ax, ds, "contact numbers")
     freq = ds["contact_frequency"].values.astype(float)
-    ax.bar(ds["contacts"].values, 100.0 * freq / max(freq.sum(), 1.0), color="0.5")
+    ax.bar(ds["contacts"].values, 100.0 * freq / max(freq.sum(), 1.0), color="0.5",
+           label=f"this packing ({int(freq.sum())} particles)")
+    if _reproduces_table_5_1(ds):
+        k = list(THESIS_TABLE_5_1_CONTACTS)
+        n = list(THESIS_TABLE_5_1_CONTACTS.values())
+        ax.plot(k, [100.0 * v / sum(n) for v in n], "D", color="C3", ms=5,
+                label=f"thesis (section 5.4.1, Table 5.1, {sum(n)} particles)")
     ax.set_xlabel(_label(ds["contacts"]))
     ax.set_ylabel("particles [%]")
+    place_legend(ax)
     z = float(ds["contact_number"]) if "contact_number" in ds else float("nan")
     return _finish(fig, ax, ds, f"contact number histogram, mean {z:.3f}")
 
 
 def plot_radius_by_contacts(ds):
-    """Mean radius of the particles with each contact number (Figure 5.21)."""
+    """Mean radius of the particles with each contact number (Figure 5.21), each point
+    labelled with its particle count; where the Dataset holds the radii and the counts, bars
+    of the standard error the powder's spread gives a group of that count (the standard
+    deviation of all radii over the square root of the count: the Dataset holds no spread
+    within a group, which is no wider than the powder's)."""
+    import numpy as np
+
     fig, ax = _figure()
     if "mean_radius_by_contacts" not in ds:
         _missing(ax, "mean_radius_by_contacts")
         return _finish(fig, ax, ds, "mean radius per contact number")
     var = ds["mean_radius_by_contacts"]
-    ax.plot(ds["contacts"].values, var.values * 1e6, "o-")
+    factor, unit = _length_scale(var)
+    k = ds["contacts"].values
+    mean = var.values * factor
+    counts = (ds["contact_frequency"].values.astype(float) if "contact_frequency" in ds
+              else None)
+    if counts is not None and "radius" in ds:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            err = float(np.nanstd(ds["radius"].values)) * factor / np.sqrt(counts)
+        err = np.where(counts > 0, err, np.nan)
+        ax.errorbar(k, mean, yerr=err, fmt="o-", ms=4, capsize=3,
+                    label="mean radius; bars: powder std / sqrt(count)")
+    else:
+        ax.plot(k, mean, "o-", label="mean radius")
+    if counts is not None:
+        for ki, mi, ni in zip(k, mean, counts):
+            if np.isfinite(mi) and ni > 0:
+                ax.annotate(f"n={int(ni)}", (ki, mi), fontsize=6, textcoords="offset points",
+                            xytext=(4, -9))
     ax.set_xlabel(_label(ds["contacts"]))
-    ax.set_ylabel(f"{var.attrs.get('long_name')} [um]")
+    ax.set_ylabel(f"{var.attrs.get('long_name')} [{unit}]")
     ax.grid(True, alpha=0.3)
-    return _finish(fig, ax, ds, "mean radius against contact number")
+    place_legend(ax)
+    return _finish(fig, ax, ds, "mean radius against contact number (n: particles)")
 
 
 def plot_history(ds):
@@ -105,9 +207,14 @@ def plot_history(ds):
     if "sweep_packing_density" in ds:
         ax2 = ax.twinx()
         rho = ds["sweep_packing_density"]
-        ax2.plot(ds["sweep"].values, rho.values, color="C1", lw=1.0)
+        ax2.plot(ds["sweep"].values, rho.values, color="C1", lw=1.0,
+                 label=f"{rho.attrs.get('long_name', rho.name)} (right axis)")
         ax2.set_ylabel(_label(rho), color="C1")
-    ax.legend(fontsize=7, loc="upper right")
+        handles, labels = ax.get_legend_handles_labels()
+        more, names = ax2.get_legend_handles_labels()
+        ax2.legend(handles + more, labels + names, fontsize=7, loc="best")
+    else:
+        ax.legend(fontsize=7, loc="best")
     return _finish(fig, ax, ds, "relaxation history")
 
 
@@ -117,7 +224,8 @@ def plot_wall_density(ds):
     if "wall_density" not in ds:
         _missing(ax, "wall_density")
         return _finish(fig, ax, ds, "density near the walls")
-    d = ds["wall_distance"].values * 1e6
+    factor, unit = _length_scale(ds["wall_distance"])
+    d = ds["wall_distance"].values * factor
     ax.plot(d, ds["wall_density"].values, "o-", ms=3, label="layer density")
     if "core_packing_density" in ds:
         ax.axhline(float(ds["core_packing_density"]), color="k", ls="--", lw=0.8,
@@ -125,8 +233,8 @@ def plot_wall_density(ds):
     if "packing_density" in ds:
         ax.axhline(float(ds["packing_density"]), color="C1", ls=":", lw=0.8,
                    label="box density")
-    ax.set_xlabel("distance from the nearest wall [um]")
-    ax.set_ylabel(_label(ds["wall_density"]))
+    ax.set_xlabel(f"distance from the nearest wall [{unit}]")
+    ax.set_ylabel(f"packing density of the layer [{ds['wall_density'].attrs.get('units', '1')}]")
     ax.legend(fontsize=7)
     ax.grid(True, alpha=0.3)
     return _finish(fig, ax, ds, "density near the walls")
@@ -169,44 +277,85 @@ def _series(ds, var):
                 y = sub.values[None, :]
             label = str(dist) + (f", N={int(n)}" if ds.sizes["n_particles"] > 1 else "")
             mean, std = _nanstats(y)
+            if spread is not None:  # equal radii: 3e-16 of rounding noise is no spread
+                x = np.where(np.abs(x) < _ZERO_SPREAD, 0.0, x)
             keep = np.isfinite(mean) & np.isfinite(x)
             order = np.argsort(x[keep])
             out.append((label, x[keep][order], mean[keep][order], std[keep][order]))
     return out
 
 
-def _plot_sweep(ds, name: str, title: str):
+def _one_point(ax, values) -> None:
+    """Say on an empty axis that a sweep figure needs two spreads or more."""
+    ax.text(0.5, 0.5, "nothing to draw against the spread: every powder has the relative\n"
+            f"standard deviation {', '.join(f'{v:.3g}' for v in values)}; sweep the spread "
+            "(two values or more),\nor draw figure 'density-vs-number' or "
+            "'contact-histogram' instead", ha="center", va="center", fontsize=8,
+            transform=ax.transAxes)
+    ax.set_axis_off()
+
+
+def _plot_sweep(ds, name: str, title: str, thesis, source: str):
+    """``name`` against the relative spread of the radii, one line per powder (and particle
+    number), with the thesis' values ``thesis`` (``(spread, value)`` pairs) as markers.
+
+    Without ``radius_relative_std`` the x axis is the one swept grid parameter (a std in
+    metres, no thesis markers: they are at relative spreads); with no such parameter either
+    the figure says what to add. Where every powder has one spread, it says so instead.
+    """
+    import numpy as np
+
     fig, ax = _figure()
-    if name not in ds:
-        _missing(ax, name)
+    other = ([d for d in ds[name].dims if d not in ("distribution", "seed", "n_particles")]
+             if name in ds else [])
+    spread = "radius_relative_std" in ds
+    if name not in ds or not (spread or len(other) == 1):
+        _missing(ax, *(v for v in (name, "radius_relative_std") if v not in ds))
         return _finish(fig, ax, ds, title)
-    for label, x, mean, std in _series(ds, ds[name]):
+    series = _series(ds, ds[name])
+    spreads = np.unique(np.concatenate([x for _, x, _, _ in series] or [np.zeros(0)]))
+    if spreads.size < 2:
+        _one_point(ax, spreads)
+        return _finish(fig, ax, ds, title)
+    for label, x, mean, std in series:
         ax.errorbar(x, mean, yerr=std, fmt="o-", ms=4, capsize=3, label=label)
-    other = [d for d in ds[name].dims if d not in ("distribution", "seed", "n_particles")]
-    if "radius_relative_std" in ds:
+    if spread:
+        tx, ty = zip(*thesis)
+        ax.plot(tx, ty, "D", color="k", mfc="none", ms=7, mew=1.2, label=f"thesis ({source})")
         ax.set_xlabel("relative standard deviation of the radii [1]")
-    elif len(other) == 1:
-        ax.set_xlabel(_label(ds[other[0]]))
     else:
-        ax.set_xlabel("grid point (add radius_relative_std to the outputs for the spread)")
+        ax.set_xlabel(_label(ds[other[0]]) + " (add radius_relative_std for the spread and "
+                      "the thesis' values)")
     ax.set_ylabel(_label(ds[name]))
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
-    return _finish(fig, ax, ds, title + f" (mean and spread over {ds.sizes['seed']} seeds)")
+    place_legend(ax)
+    seeds = ds.sizes.get("seed", 1)
+    return _finish(fig, ax, ds, title + (f" (mean and spread over {seeds} seeds)" if seeds > 1
+                                         else " (1 seed: no spread)"))
 
 
 def plot_sweep_density(ds):
-    """Packing density against the spread of the radii (Figure 5.18)."""
-    return _plot_sweep(ds, "packing_density", "packing density against size dispersion")
+    """Packing density against the spread of the radii (Figure 5.18), the thesis' values
+    (:data:`THESIS_DENSITY_BY_SPREAD`) as markers; refused on the axis where every powder
+    has one spread."""
+    return _plot_sweep(ds, "packing_density", "packing density against size dispersion",
+                       THESIS_DENSITY_BY_SPREAD, "section 5.4.1 A, 6.1.3 B")
 
 
 def plot_sweep_contact_number(ds):
-    """Mean contact number against the spread of the radii (Figure 5.19)."""
-    return _plot_sweep(ds, "contact_number", "contact number against size dispersion")
+    """Mean contact number against the spread of the radii (Figure 5.19), the thesis' 6.04
+    of equal spheres as a marker; refused on the axis where every powder has one spread."""
+    return _plot_sweep(ds, "contact_number", "contact number against size dispersion",
+                       ((0.0, THESIS_EQUAL_CONTACT_NUMBER),), "section 5.4.1 B")
 
 
 def plot_density_vs_number(ds):
-    """Packing density against the particle number (Figure 5.16), one line per powder."""
+    """Packing density against the particle number (Figure 5.16), one line per powder and
+    per value of every other grid dimension (a swept spread), the thesis' equal-sphere
+    density (:data:`THESIS_EQUAL_DENSITY`, the plateau of Figure 5.16) as a line. A series
+    with no finite value (a value a powder does not take) is left out."""
+    import itertools
+
     import numpy as np
 
     fig, ax = _figure()
@@ -217,16 +366,24 @@ def plot_density_vs_number(ds):
     other = [d for d in var.dims if d not in ("distribution", "seed", "n_particles")]
     n = ds["n_particles"].values
     for dist in ds["distribution"].values:
-        sub = var.sel(distribution=dist)
-        if other:
-            sub = sub.isel({d: 0 for d in other})
-        mean, std = _nanstats(sub.transpose("n_particles", "seed").values)
-        ax.errorbar(n, mean, yerr=std, fmt="o-", ms=4, capsize=3, label=str(dist))
+        for point in itertools.product(*(range(var.sizes[d]) for d in other)):
+            sub = var.sel(distribution=dist).isel(dict(zip(other, point)))
+            mean, std = _nanstats(sub.transpose("n_particles", "seed").values)
+            if not np.isfinite(mean).any():
+                continue
+            parts = [str(dist)]
+            for d, i in zip(other, point):
+                if var.sizes[d] > 1:
+                    factor, unit = _length_scale(ds[d])
+                    parts.append(f"{d} = {float(ds[d].values[i]) * factor:g} {unit}")
+            ax.errorbar(n, mean, yerr=std, fmt="o-", ms=4, capsize=3, label=", ".join(parts))
+    ax.axhline(THESIS_EQUAL_DENSITY, color="k", ls="--", lw=0.8,
+               label=f"thesis equal spheres {THESIS_EQUAL_DENSITY} (section 5.4.1 A)")
     ax.set_xscale("log")
     ax.set_xlabel(_label(ds["n_particles"]))
     ax.set_ylabel(_label(var))
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
+    place_legend(ax)
     return _finish(fig, ax, ds, "packing density against particle number")
 
 

@@ -11,7 +11,10 @@ from solderpaste.plot._common import axis_label as _label, not_computed as _miss
 __all__ = ["plot_forces_by_class", "plot_gap_distribution"]
 def plot_forces_by_class(ds):
     """Mean |F_par| and |F_perp| per size class (radius over the mean), one line per powder,
-    averaged over the seeds; log force axis (forces span decades between classes)."""
+    averaged over the seeds, with bars from the smallest to the largest seed's mean (the
+    spread over the seeds, where there are several). Log force axis where the forces span a
+    decade or more (they span decades between classes), linear with plain labels where they
+    span less (a log axis would hold no labelled tick)."""
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -27,19 +30,37 @@ def plot_forces_by_class(ds):
     mid = np.where(upper > 10.0 * np.maximum(lower, 1.0),
                    lower + np.append(np.diff(lower), 0.1)[: lower.size] / 2.0,
                    (lower + upper) / 2.0)
+    seeds = ds.sizes.get("seed", 1)
     for ax, name in zip(axes, names):
         var = ds[name]
+        shown = []
         for powder in ds["distribution"].values:
-            y = var.sel(distribution=powder).mean("seed").values
+            per_seed = var.sel(distribution=powder)
+            if "seed" in per_seed.dims:
+                y = per_seed.mean("seed").values
+                low = per_seed.min("seed").values
+                high = per_seed.max("seed").values
+            else:
+                y = low = high = per_seed.values
             ok = np.isfinite(y) & (y > 0)  # an empty class is a gap in no line
             if ok.any():
-                ax.plot(mid[ok], y[ok], marker="o", markersize=8 if ok.sum() == 1 else 5,
-                        label=str(powder))
-        ax.set_yscale("log")
+                err = np.vstack([y[ok] - np.where(np.isfinite(low[ok]), low[ok], y[ok]),
+                                 np.where(np.isfinite(high[ok]), high[ok], y[ok]) - y[ok]])
+                ax.errorbar(mid[ok], y[ok], yerr=err if seeds > 1 else None, marker="o",
+                            markersize=8 if ok.sum() == 1 else 5, capsize=3,
+                            label=str(powder))
+                shown.append(np.concatenate([low[ok], high[ok], y[ok]]))
+        values = np.concatenate(shown) if shown else np.array([])
+        values = values[np.isfinite(values) & (values > 0)]
+        if values.size and values.max() / values.min() >= 10.0:
+            ax.set_yscale("log")
+        else:
+            ax.ticklabel_format(axis="y", style="sci", scilimits=(0, 0))
         ax.set_xlabel("radius over mean radius (size class middle) [1]")
         ax.set_ylabel(_label(var))
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=8)
+    axes[0].legend(fontsize=8, title=(f"mean over {seeds} seeds; bars: their range"
+                                      if seeds > 1 else None), title_fontsize=7)
     fig.suptitle("pair forces per size class, solid fraction "
                  f"{ds.attrs.get('solid_fraction', float('nan')):g}\n"
                  + ds.attrs.get("title", ""), fontsize=9)

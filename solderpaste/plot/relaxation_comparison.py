@@ -5,7 +5,8 @@ Every function takes the study's Dataset only and returns a matplotlib Figure.
 
 from __future__ import annotations
 
-from solderpaste.plot._common import axis_label as _label, not_computed as _missing
+from solderpaste.plot._common import (axis_label as _label, label_sparse_log,
+                                      not_computed as _missing, place_legend, plain_log_ticks)
 
 __all__ = ["plot_comparison", "plot_error_vs_time"]
 def plot_comparison(ds):
@@ -38,7 +39,9 @@ def plot_comparison(ds):
     ax.set_xlabel(_label(ds["wall_time"]))
     ax.set_ylabel(_label(ds["packing_density"]))
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, loc="lower right")
+    plain_log_ticks(ax.xaxis)  # no labelled minor ticks running into each other
+    label_sparse_log(ax.xaxis)
+    place_legend(ax)
     ax.set_title("relaxation algorithms: density against run time\n"
                  + ds.attrs.get("title", ""), fontsize=9)
     fig.tight_layout()
@@ -76,7 +79,9 @@ def plot_error_vs_time(ds):
     ax.set_xlabel(_label(ds["wall_time"]))
     ax.set_ylabel("error [1]")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=6)
+    plain_log_ticks(ax.xaxis)  # no labelled minor ticks running into each other
+    plain_log_ticks(ax.yaxis)
+    place_legend(ax, fontsize=6)
     ax.set_title("error against run time\n" + ds.attrs.get("title", ""), fontsize=9)
     fig.tight_layout()
     return fig

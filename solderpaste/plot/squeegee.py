@@ -3,13 +3,26 @@ Dataset alone."""
 
 from __future__ import annotations
 
-from solderpaste.plot._common import axis_label as _label, not_computed as _missing
+from solderpaste.plot._common import (axis_label as _label, label_sparse_log,
+                                      not_computed as _missing, place_legend, plain_log_ticks)
 
 import itertools
 
 __all__ = ["plot_event_accuracy", "plot_levelling_condition", "plot_levelling_counts",
            "plot_paste_roll_forces", "plot_process_window", "plot_stroke_displacement",
            "plot_stroke_velocity"]
+
+#: The settings of the thesis' photographs of the vibrating squeegee, ``(frequency [Hz],
+#: amplitude [m], figure)``: Figures 4.11-4.19 (section 4.2.3; docs/squeegee.rst lists how
+#: each is classified).
+THESIS_PHOTOGRAPHED_SETTINGS = (
+    (50.0, 0.35e-3, "4.11"), (80.0, 0.31e-3, "4.12"), (100.0, 0.21e-3, "4.13"),
+    (100.0, 0.26e-3, "4.14"), (120.0, 0.30e-3, "4.15"), (150.0, 0.23e-3, "4.16"),
+    (200.0, 0.15e-3, "4.17"), (150.0, 0.38e-3, "4.18"), (200.0, 0.24e-3, "4.19"))
+#: The thesis' liquid-rich-layer case (section 3.1.3): gaps of 0.3 r with vibration against
+#: 0.2 r without make the blade's resistance "about 20 % smaller" by (3.7), i.e. a ratio 0.8.
+THESIS_LAYER_GAP_RATIO = 0.3
+THESIS_LAYER_RESISTANCE_RATIO = 0.8
 
 #: Engineering units for axes: (factor, label) by SI unit.
 _ENGINEERING = {"m": (1e3, "mm"), "m/s": (1e3, "mm/s"), "s": (1e3, "ms")}
@@ -56,15 +69,22 @@ def _series_figure(ds, tip: str, paste: str, title_extra: str):
                     linestyle="--", linewidth=1.2,
                     label=f"paste roll{', ' + label if label else ''}")
     if tip == "displacement" and "reference_position" in ds.coords:
-        for x in ds["reference_position"].values:
-            ax.axhline(x * yf, color="0.5", linewidth=0.8, linestyle=":")
+        positions = ds["reference_position"].values
+        for i, x in enumerate(positions):
+            ax.axhline(x * yf, color="0.5", linewidth=0.8, linestyle=":",
+                       label=("reference positions " + ", ".join(
+                           f"{v * yf:g}" for v in positions) + f" {yu or ''}".rstrip())
+                       if i == 0 else None)
     if tip == "velocity":
         ax.axhline(0.0, color="0.3", linewidth=0.6)
     ax.set_xlabel(_label(t, tu))
-    ax.set_ylabel(_label(main, yu))
+    if tip in ds and paste in ds:  # one axis for the tip and the paste roll
+        ax.set_ylabel(f"{tip.replace('_', ' ')} [{yu or main.attrs.get('units', '')}]")
+    else:
+        ax.set_ylabel(_label(main, yu))
     ax.set_title((ds.attrs.get("title", "") + title_extra).strip(), fontsize=10)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
+    place_legend(ax, most_inside=0)  # periodic curves leave no corner free ("best" covers)
     fig.tight_layout()
     return fig
 
@@ -106,7 +126,7 @@ def plot_levelling_counts(ds):
         ax.set_title(label, fontsize=8)
         ax.yaxis.set_major_locator(plt.MaxNLocator(integer=True))
         ax.grid(True, alpha=0.3)
-    axes[0, 0].legend(fontsize=7, loc="upper right")
+    place_legend(axes[0, 0])
     axes[-1, 0].set_xlabel(_label(x, xu))
     fig.suptitle(ds.attrs.get("title", ""), fontsize=10)
     fig.tight_layout()
@@ -146,7 +166,7 @@ def plot_levelling_condition(ds):
     ax.set_ylabel("backward strokes per position [1]")
     ax.set_title(ds.attrs.get("title", ""), fontsize=10)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
+    place_legend(ax)
     fig.tight_layout()
     return fig
 
@@ -188,9 +208,24 @@ def plot_process_window(ds):
         (star,) = ax.plot(corners_f, corners_a, "k*", markersize=9)
         handles.append(star)
         names.append("thesis' corners (4.2.3 A)")
-    ax.legend(handles, names, fontsize=7, loc="lower left")
+    pf, pa, pn = zip(*THESIS_PHOTOGRAPHED_SETTINGS)
+    inside = [(fi, ai * 1e3, n) for fi, ai, n in zip(pf, pa, pn)
+              if f.min() <= fi <= f.max() and a.min() <= ai * 1e3 <= a.max()]
+    if inside:
+        (photo,) = ax.plot([p[0] for p in inside], [p[1] for p in inside], "o", color="k",
+                           mfc="w", markersize=6, mew=1.2)
+        for fi, ai, n in inside:
+            ax.annotate(n, (fi, ai), fontsize=6, textcoords="offset points", xytext=(4, 3))
+        handles.append(photo)
+        names.append("thesis' photographs (section 4.2.3,\nFigures 4.11-4.19)")
+    place_legend(ax, handles, names, most_inside=0)
     ax.set_xscale("log")
     ax.set_yscale("log")
+    ax.set_xlim(f.min(), f.max())
+    ax.set_ylim(a.min(), a.max())
+    for axis in (ax.xaxis, ax.yaxis):
+        plain_log_ticks(axis)
+        label_sparse_log(axis)
     ax.set_xlabel(_label(ds["frequency"]))
     ax.set_ylabel(_label(ds["amplitude"], "mm"))
     speed = ds.attrs.get("speed")
@@ -250,10 +285,14 @@ def plot_event_accuracy(ds):
                     markersize=7, clip_on=False,
                     label=f"sampled, error exactly 0 ({zero.sum()} of {err.size}; "
                           + ("drawn at the axis floor)" if floor is not None else "at 0)"))
-        shown = positive | zero
-        for w, e, dt in zip(wall[shown], np.where(zero, at, err)[shown], steps[shown]):
+        for w, e, dt in zip(wall[positive], err[positive], steps[positive]):
             ax.annotate(f"{dt:.0e} s", (w, e), fontsize=6, textcoords="offset points",
                         xytext=(3, 3), annotation_clip=False)
+        # the zeros share the floor: their steps stand upright, where they cannot overlap
+        for w, dt in zip(wall[zero], steps[zero]):
+            ax.annotate(f"{dt:.0e} s", (w, at), fontsize=6, textcoords="offset points",
+                        xytext=(0, 6), rotation=90, ha="center", va="bottom",
+                        annotation_clip=False)
         if floor is None:
             ax.set_ylim(0.0, 1.0)
         elif zero.any():
@@ -265,19 +304,24 @@ def plot_event_accuracy(ds):
         ax.set_xlabel(_label(ds["wall_time"]))
         ax.set_ylabel(_label(ds[key]))
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=6)
+        ax.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)
     fig.suptitle(ds.attrs.get("title", ""), fontsize=10)
     fig.tight_layout()
     return fig
 
 
 def plot_paste_roll_forces(ds):
-    """Riemer's pressure factors against the wedge angle (log axis) and the blade's relative
-    resistance against the gap ratio, with the thesis' 0.2 r -> 0.3 r case."""
+    """Riemer's pressure factors against the wedge angle (log axis), the pressures (2.6) [Pa]
+    and the lift force (2.7) [N/m] they give (where the Dataset holds them), and the blade's
+    relative resistance against the gap ratio, with the thesis' 0.2 r -> 0.3 r case
+    (:data:`THESIS_LAYER_GAP_RATIO`, :data:`THESIS_LAYER_RESISTANCE_RATIO`) marked."""
     import matplotlib.pyplot as plt
     import numpy as np
 
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10.0, 4.2))
+    pressures = [k for k in ("squeegee_pressure", "screen_pressure") if k in ds]
+    panels = 3 if pressures or "lift_force" in ds else 2
+    fig, axes = plt.subplots(1, panels, figsize=(5.0 * panels, 4.2))
+    left, right = axes[0], axes[-1]
     deg = np.degrees(ds["wedge_angle"].values)
     factors = [k for k in ("squeegee_pressure_factor", "screen_pressure_factor") if k in ds]
     for key in factors:
@@ -285,22 +329,52 @@ def plot_paste_roll_forces(ds):
     if factors:
         left.set_xlabel("wedge angle [deg]")
         left.set_ylabel("pressure factor of (2.6) [1]")
+        left.set_title("dimensionless factors", fontsize=9)
         left.grid(True, which="both", alpha=0.3)
-        left.legend(fontsize=7)
+        place_legend(left)
     else:
         _missing(left, "squeegee_pressure_factor", "screen_pressure_factor")
+    if panels == 3:
+        mid = axes[1]
+        handles = []
+        for key in pressures:
+            handles += mid.semilogy(deg, ds[key].values, label=ds[key].attrs["long_name"])
+        mid.set_xlabel("wedge angle [deg]")
+        mid.set_ylabel("pressure [Pa]")
+        mid.grid(True, which="both", alpha=0.3)
+        if "lift_force" in ds:
+            twin = mid.twinx()
+            handles += twin.semilogy(deg, ds["lift_force"].values, color="C2", ls="--",
+                                     label=ds["lift_force"].attrs["long_name"]
+                                     + " (right axis)")
+            twin.set_ylabel(f"lift force (2.7) [{ds['lift_force'].attrs.get('units', '')}]",
+                            color="C2")
+        mid.legend(handles, [h.get_label() for h in handles], fontsize=7, loc="best")
+        speed = ds.attrs.get("speed")
+        mid.set_title("pressures and lift" + (f" at {float(speed) * 1e3:g} mm/s, "
+                                              f"{float(ds.attrs.get('viscosity', 0)):g} Pa s"
+                                              if speed is not None else ""), fontsize=9)
     if "resistance_ratio" not in ds:
         _missing(right, "resistance_ratio")
     else:
         g = ds["gap_ratio"].values
-        right.plot(g, ds["resistance_ratio"].values,
-                   label=ds["resistance_ratio"].attrs["long_name"])
+        ratio = ds["resistance_ratio"].values
+        right.plot(g, ratio, label=ds["resistance_ratio"].attrs["long_name"])
         ref = float(ds.attrs.get("reference_gap_ratio", 0.2))
         right.axvline(ref, color="0.5", linestyle=":", label=f"reference gap {ref:g} r")
+        gap = THESIS_LAYER_GAP_RATIO
+        if g.min() <= gap <= g.max():
+            order = np.argsort(g)
+            here = float(np.interp(gap, g[order], ratio[order]))
+            right.plot([gap], [here], "o", color="C0", label=f"{gap:g} r: {here:.3f}")
+        right.plot([gap], [THESIS_LAYER_RESISTANCE_RATIO], "D", color="k", mfc="none", ms=7,
+                   label=f"thesis (section 3.1.3): {gap:g} r, about "
+                         f"{1 - THESIS_LAYER_RESISTANCE_RATIO:.0%} smaller")
         right.set_xlabel(_label(ds["gap_ratio"]))
         right.set_ylabel(_label(ds["resistance_ratio"]))
+        right.set_title("liquid-rich layer (3.7)", fontsize=9)
         right.grid(True, alpha=0.3)
-        right.legend(fontsize=7)
+        place_legend(right)
     fig.suptitle(ds.attrs.get("title", ""), fontsize=10)
     fig.tight_layout()
     return fig

@@ -6,7 +6,32 @@ from solderpaste.plot._common import axis_label as _label
 
 import itertools
 
-__all__ = ["plot_viscosity_curves", "plot_viscosity_ratio", "plot_work_precision"]
+__all__ = ["THESIS_TABLE_6_1", "VISCOSITY_AXIS_TOP", "plot_viscosity_curves",
+           "plot_viscosity_ratio", "plot_work_precision"]
+
+
+#: Thesis Table 6.1 (section 6.1.3 B, "Comparison of viscosity of dense suspensions of
+#: different particle standard deviations"): the ratio eta_a / eta_b of the relative
+#: viscosities of powders whose radii have the relative standard deviations a and b, by model
+#: (``"sengun"``: Sengun's (6.12); ``"eq-6.17"``: the modified model (6.17), n = 1.5) and
+#: solid volume fraction, as ``{model: {phi: {(a, b): ratio}}}``. The powders pack at the loose
+#: random densities 0.60, 0.62 and 0.63 (section 6.1.3 B).
+THESIS_TABLE_6_1: dict[str, dict[float, dict[tuple[float, float], float]]] = {
+    "sengun": {0.50: {(0.00, 0.22): 1.78, (0.00, 0.30): 2.28, (0.22, 0.30): 1.28},
+               0.48: {(0.00, 0.22): 1.46, (0.00, 0.30): 1.71, (0.22, 0.30): 1.18}},
+    "eq-6.17": {0.50: {(0.00, 0.22): 1.49, (0.00, 0.30): 1.76, (0.22, 0.30): 1.18},
+                0.48: {(0.00, 0.22): 1.37, (0.00, 0.30): 1.55, (0.22, 0.30): 1.14}},
+}
+
+#: The packing densities of the thesis' powders of Table 6.1 by the relative standard
+#: deviation of their radii (section 6.1.3 B: 0.6, 0.62, 0.63 for 0.0, 0.22, 0.30).
+_TABLE_6_1_DENSITY = {0.60: 0.00, 0.62: 0.22, 0.63: 0.30}
+
+#: The top of the relative-viscosity axis of :func:`plot_viscosity_curves` when a curve
+#: climbs beyond it (Mooney's reaches 1e38 at phi = 0.59): the pastes of the thesis lie below
+#: 1e3, and above 1e4 the other models would be squashed into the bottom decades. A curve cut
+#: off says so in the legend, with its largest value.
+VISCOSITY_AXIS_TOP = 1e4
 
 
 #: Line styles taken in turn each time the colours of the property cycle wrap round, so that no
@@ -44,11 +69,23 @@ def _own_phi_m(ds, model, at: dict[str, int]) -> str:
     return f"phi_m={value:g}"
 
 
+def _short(value: float) -> str:
+    """``value`` to one significant figure, exponent without plus sign or zeros: ``3e38``."""
+    import re
+
+    return re.sub(r"e([+-])0*(\d)", lambda m: "e" + m.group(1).replace("+", "") + m.group(2),
+                  f"{value:.1g}")
+
+
 def plot_viscosity_curves(ds):
     """Relative viscosity against solid fraction, one line per model and swept value, on a
     logarithmic axis (the viscosity spans decades as phi approaches phi_m). A model evaluated
     with a phi_m other than the study's says so in the legend (``model_phi_m``); once the
-    colours of the property cycle wrap round, the lines are dashed, then dotted, ..."""
+    colours of the property cycle wrap round, the lines are dashed, then dotted, ...
+
+    Where a curve climbs above :data:`VISCOSITY_AXIS_TOP` the axis is cut there, the curve is
+    marked by a triangle where it leaves the axis and its legend entry gives its largest value
+    ("mooney -> 3e38 at phi = 0.59 (off the axis)")."""
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -58,18 +95,33 @@ def plot_viscosity_curves(ds):
     other = [d for d in var.dims if d not in ("model", "phi")]
     lines = [(model, combo) for model in ds["model"].values
              for combo in itertools.product(*[range(ds.sizes[d]) for d in other])]
+    values = var.values[np.isfinite(var.values)]
+    positive = values[values > 0]
+    log = (var_name == "relative_viscosity" and positive.size > 0
+           and positive.max() / positive.min() > 20)
+    top = VISCOSITY_AXIS_TOP if log and positive.max() > VISCOSITY_AXIS_TOP else None
+    phi = ds["phi"].values
     for (model, combo), (colour, style) in zip(lines, _line_styles(len(lines))):
         sub = var.sel(model=model)
         at = dict(zip(other, combo))
-        line = sub.isel(at) if other else sub
+        line = (sub.isel(at) if other else sub).values
         extra = [f"{d}={ds[d].values[i]:g}" for d, i in at.items()]
         own = _own_phi_m(ds, model, at)
         extra += [own] if own else []
-        ax.plot(ds["phi"].values, line.values, color=colour, linestyle=style,
-                label=f"{model}" + (f" ({', '.join(extra)})" if extra else ""))
-    if (var_name == "relative_viscosity"
-            and np.nanmax(var.values) / max(np.nanmin(var.values), 1e-300) > 20):
+        label = f"{model}" + (f" ({', '.join(extra)})" if extra else "")
+        above = np.isfinite(line) & (line > top) if top is not None else None
+        clipped = above is not None and above.any()
+        if clipped:
+            k = int(np.nanargmax(np.where(np.isfinite(line), line, -np.inf)))
+            label += f" -> {_short(line[k])} at phi = {phi[k]:g} (off the axis)"
+        ax.plot(phi, line, color=colour, linestyle=style, label=label)
+        if clipped:  # a triangle where the curve leaves the axis (a collection, not a line)
+            ax.scatter([phi[int(np.argmax(above))]], [top], marker="^", color=colour, s=36,
+                       clip_on=False, zorder=3)
+    if log:
         ax.set_yscale("log")
+    if top is not None:  # the bottom too: autoscaling over 1e38 would leave decades empty
+        ax.set_ylim(positive.min() / 1.5, top)
     ax.set_xlabel(_label(ds["phi"]))
     ax.set_ylabel(_label(var))
     ax.set_title(ds.attrs.get("title", ""), fontsize=10)
@@ -79,27 +131,112 @@ def plot_viscosity_curves(ds):
     return fig
 
 
-def plot_viscosity_ratio(ds):
-    """Viscosity ratios between powders, grouped by model and solid fraction (Table 6.1)."""
-    import matplotlib.pyplot as plt
+def _thesis_model(ds, model) -> str | None:
+    """The key of :data:`THESIS_TABLE_6_1` the model ``model`` of ``ds`` is, or ``None``."""
+    import json
+
+    name, params = str(model), {}
+    if "model_name" in ds.coords:
+        name = str(ds["model_name"].sel(model=model).values)
+        if "model_parameters" in ds.coords:
+            try:
+                params = json.loads(str(ds["model_parameters"].sel(model=model).values))
+            except ValueError:
+                params = {}
+    name = name.lower()
+    if "sengun" in name:
+        return "sengun"
+    if "6.17" in name or (name == "modified-n" and params.get("n") == 1.5):
+        return "eq-6.17"
+    return None
+
+
+def _thesis_sigma(ds, dim: str, powder) -> float | None:
+    """The relative standard deviation of the radii (0.0, 0.22 or 0.30) of the thesis powder of
+    Table 6.1 that powder ``powder`` (along ``dim``) of ``ds`` is, or ``None``: from the
+    radii's spread where the Dataset has it, else from the packing density."""
     import numpy as np
 
+    sigmas = sorted({s for table in THESIS_TABLE_6_1.values() for pairs in table.values()
+                     for pair in pairs for s in pair})
+    if "radius_relative_std" in ds and ds["radius_relative_std"].dims == (dim,):
+        value = float(ds["radius_relative_std"].sel({dim: powder}))
+        near = min(sigmas, key=lambda s: abs(s - value))
+        return near if abs(near - value) <= 0.03 else None
+    if "packing_density" in ds.coords and ds["packing_density"].dims == (dim,):
+        value = float(ds["packing_density"].sel({dim: powder}))
+        for rho, sigma in _TABLE_6_1_DENSITY.items():
+            if np.isclose(value, rho, atol=2e-3):
+                return sigma
+    return None
+
+
+def _thesis_ratio(ds, dim: str, model, phi: float, a, b) -> float | None:
+    """The Table 6.1 value of ratio ``a / b`` of model ``model`` at ``phi``, or ``None``."""
+    key = _thesis_model(ds, model)
+    table = THESIS_TABLE_6_1.get(key, {}) if key else {}
+    row = next((v for p, v in table.items() if abs(p - float(phi)) < 1e-9), None)
+    if row is None:
+        return None
+    return row.get((_thesis_sigma(ds, dim, a), _thesis_sigma(ds, dim, b)))
+
+
+def _ratio_bars(ax, ds, powder_dim: str, phi_dim: str) -> None:
+    """Bars of ``viscosity_ratio`` grouped by (model, solid fraction), one colour per pair of
+    powders, with error bars from ``viscosity_ratio_error`` where the Dataset has it and the
+    thesis' Table 6.1 values as markers where the powders, models and fractions are its own;
+    a logarithmic axis where the ratios span more than a factor of five."""
+    import numpy as np
+    from matplotlib.ticker import LogLocator, NullFormatter, StrMethodFormatter
+
     ratio = ds["viscosity_ratio"]
-    powders = list(ds["powder"].values)
+    error = ds["viscosity_ratio_error"] if "viscosity_ratio_error" in ds else None
+    powders = list(ds[powder_dim].values)
     pairs = [(a, b) for i, a in enumerate(powders) for b in powders[i + 1:]]
-    groups = [(m, p) for m in ds["model"].values for p in ds["phi"].values]
-    fig, ax = plt.subplots(figsize=(7.0, 4.5))
+    groups = [(m, p) for m in ds["model"].values for p in ds[phi_dim].values]
     width = 0.8 / max(len(pairs), 1)
     x = np.arange(len(groups))
+    heights_all, thesis_x, thesis_y = [], [], []
     for k, (a, b) in enumerate(pairs):
-        heights = [float(ratio.sel(model=m, phi=p, numerator=a, denominator=b)) for m, p in groups]
-        ax.bar(x + k * width, heights, width, label=f"{a} / {b}")
+        at = [dict(model=m, numerator=a, denominator=b, **{phi_dim: p}) for m, p in groups]
+        heights = np.array([float(ratio.sel(**sel)) for sel in at])
+        errors = (np.nan_to_num(np.array([float(error.sel(**sel)) for sel in at]))
+                  if error is not None else None)
+        ax.bar(x + k * width, heights, width, yerr=errors, capsize=3 if errors is not None
+               else 0, label=f"{a} / {b}", color=f"C{k % 10}")
+        heights_all.extend(heights)
+        for j, (m, p) in enumerate(groups):
+            value = _thesis_ratio(ds, powder_dim, m, p, a, b)
+            if value is not None:
+                thesis_x.append(x[j] + k * width)
+                thesis_y.append(value)
+    if thesis_x:
+        ax.plot(thesis_x, thesis_y, linestyle="none", marker="D", markersize=6,
+                markerfacecolor="white", markeredgecolor="k", zorder=5,
+                label="thesis (Table 6.1, section 6.1.3)")
+    values = np.array(heights_all + thesis_y, dtype=float)
+    values = values[np.isfinite(values) & (values > 0)]
+    if values.size and values.max() / values.min() > 5:
+        ax.set_yscale("log")
+        ax.yaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+        ax.yaxis.set_major_formatter(StrMethodFormatter("{x:g}"))
+        ax.yaxis.set_minor_formatter(NullFormatter())
     ax.set_xticks(x + width * (len(pairs) - 1) / 2,
                   [f"{m}\nphi={p:g}" for m, p in groups], fontsize=7)
     ax.set_ylabel(_label(ratio))
-    ax.set_title(ds.attrs.get("title", ""), fontsize=10)
     ax.legend(fontsize=7)
     ax.grid(True, axis="y", alpha=0.3)
+
+
+def plot_viscosity_ratio(ds):
+    """Viscosity ratios between powders, grouped by model and solid fraction, with the
+    thesis' values (Table 6.1) as markers where the powders, models and fractions are its
+    own."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7.0, 4.5))
+    _ratio_bars(ax, ds, "powder", "phi")
+    ax.set_title(ds.attrs.get("title", ""), fontsize=10)
     fig.tight_layout()
     return fig
 

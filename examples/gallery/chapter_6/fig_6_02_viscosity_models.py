@@ -53,10 +53,10 @@ ds = solderpaste.run({
     "parameters": {"phi": {"start": 0.0, "stop": 0.59, "num": pick(119, quick=60)},
                    "phi_m": 0.6},
 })
+# Mooney's model reaches 1e38 at phi = 0.59: the figure cuts its axis at 1e4 so that the
+# spread of the others stays visible, and Mooney's legend entry gives its largest value
+# (Frankel-Acrivos' asymptote dips below 1 when dilute, u < 0.104).
 fig = draw(ds, "curves")
-# Mooney's model reaches 1e38 at phi = 0.59; the axis is cut at 1e4 so that the spread of the
-# others stays visible (Frankel-Acrivos' asymptote dips below 1 when dilute, u < 0.104).
-fig.axes[0].set_ylim(0.5, 1e4)
 
 # %%
 # Each curve at :math:`\phi = 0.5` against its closed form, evaluated here independently of
