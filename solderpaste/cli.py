@@ -55,6 +55,10 @@ def _parser() -> argparse.ArgumentParser:
     rerun.add_argument("-o", "--output", metavar="ARCHIVE",
                        help="also add the new result to this archive")
     rerun.add_argument("--workers", type=int, metavar="N", help="run sweep points on N processes")
+    rerun.add_argument("--scheduler", metavar="ADDRESS",
+                       help="run sweep points on a dask.distributed scheduler at ADDRESS")
+    rerun.add_argument("--scheduler-timeout", type=float, metavar="SECONDS",
+                       help="with --scheduler: how long to wait to reach it")
     rerun.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     rerun.add_argument("--rtol", type=float, default=0.0, metavar="R",
                        help="accept numbers within this relative difference of the stored ones "
@@ -272,7 +276,6 @@ def _allowed_text(p) -> str:
 def _run(args) -> int:
     from solderpaste.studies.runner import run_scene
     from solderpaste.studies.scene import load_scene
-    from solderpaste.studies.sweep import open_executor
 
     _check_plot_folder(args.plot)
     scene = load_scene(args.scene)  # everything validated before any work starts
@@ -281,14 +284,12 @@ def _run(args) -> int:
 
         raise ParameterError("--stream writes into an archive: give one with -o ARCHIVE.")
     if not args.output:
-        with open_executor(workers=args.workers, scheduler=args.scheduler,
-                           scheduler_timeout=args.scheduler_timeout) as executor:
+        with _executor_for(args) as executor:
             ds = run_scene(scene, executor=executor, progress=not args.quiet)
         _deliver(ds, scene, args.output, args.group, args.plot, args.quiet)
         return _failed_points_status(ds)
     # Into an archive: the runner saves it, or streams it there as the points come.
-    with open_executor(workers=args.workers, scheduler=args.scheduler,
-                       scheduler_timeout=args.scheduler_timeout) as executor:
+    with _executor_for(args) as executor:
         ds = run_scene(scene, executor=executor, progress=not args.quiet, archive=args.output,
                        group=args.group, stream=args.stream)
     with ds:
@@ -367,13 +368,48 @@ def _failed_points_status(ds) -> int:
     return 0
 
 
+def _executor_for(args):
+    """The executor the command's ``--workers`` / ``--scheduler`` options ask for. An
+    in-process (inproc://) scheduler lives in another process's memory, so the command line
+    refuses it at once: dask's client failed to reach it and then hung for 60 s."""
+    from solderpaste.studies.sweep import open_executor
+
+    scheduler = args.scheduler
+    if isinstance(scheduler, str) and scheduler.startswith("inproc://"):
+        from solderpaste.core.errors import ParameterError
+
+        raise ParameterError(
+            f"--scheduler {scheduler!r}: an in-process (inproc://) scheduler cannot be reached "
+            "from another process; start the cluster with a TCP address, e.g. "
+            "distributed.LocalCluster(processes=False, protocol='tcp'), or, in that process, "
+            "pass its client's executor: solderpaste.run(scene, "
+            "executor=client.get_executor()).")
+    return open_executor(workers=args.workers, scheduler=scheduler,
+                         scheduler_timeout=args.scheduler_timeout)
+
+
+def _folder_to_rerun_in(scene: dict, archive: str):
+    """A stored scene's relative ``packing_archive`` (the microstructure studies read a
+    packing from one) was relative to the folder the study ran in. Where it is not found from
+    here but is beside the archive being re-run (the usual case: both in one folder), the
+    study runs in the archive's folder, with the scene as it was recorded (so that its
+    provenance compares equal); otherwise None (run here)."""
+    import os
+
+    params = scene.get("parameters")
+    path = params.get("packing_archive") if isinstance(params, dict) else None
+    if not isinstance(path, str) or os.path.isabs(path) or os.path.exists(path):
+        return None
+    folder = os.path.dirname(os.path.abspath(archive))
+    return folder if os.path.exists(os.path.join(folder, path)) else None
+
+
 def _rerun(args) -> int:
     import json
 
     from solderpaste.core.dataset import strip_timings
     from solderpaste.io import list_studies, open_study
     from solderpaste.studies.runner import run_scene
-    from solderpaste.studies.sweep import open_executor
 
     if args.rtol < 0 or not math.isfinite(args.rtol):  # refused before the study runs
         from solderpaste.core.errors import ParameterError
@@ -392,7 +428,9 @@ def _rerun(args) -> int:
     stored_plugins = _plugin_origins(info.attrs)
     if stored_plugins is not None:
         _check_plugins_installed(stored_plugins, args.archive, args.group)
-    with open_executor(workers=args.workers) as executor:
+    folder = _folder_to_rerun_in(scene, args.archive)
+    with _executor_for(args) as executor, \
+            contextlib.chdir(folder) if folder else contextlib.nullcontext():
         fresh = run_scene(scene, executor=executor, progress=not args.quiet)
     if args.output:
         from solderpaste.io import save

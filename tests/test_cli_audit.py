@@ -374,3 +374,64 @@ def test_show_into_a_closed_pipe_exits_141_without_a_traceback(tmp_path, monkeyp
         except BrokenPipeError:  # pragma: no cover - only without the fix
             pass
     assert capsys.readouterr().err == ""
+
+
+# -- reproducibility audit: rerun from another folder, on a cluster; inproc schedulers ----------
+def test_rerun_of_a_microstructure_from_a_packing_archive_works_from_another_folder(
+        tmp_path, monkeypatch, capsys):
+    # The stored scene names packing_archive = "packs.nc" relative to where it ran; rerun from
+    # another folder failed with "archive 'packs.nc' does not exist".
+    work, elsewhere = tmp_path / "work", tmp_path / "elsewhere"
+    work.mkdir()
+    elsewhere.mkdir()
+    (work / "packing.toml").write_text(textwrap.dedent("""\
+        study = "packing"
+        seed = 5
+        [models]
+        distribution = {name = "normal", mean = "15 um", std = "3 um"}
+        [parameters]
+        n_particles = 120
+        tolerance = 1e-3
+        boundary = "periodic"
+        [outputs]
+        variables = ["radius", "centre", "box", "packing_density", "converged"]
+        """))
+    (work / "ms.toml").write_text(textwrap.dedent("""\
+        study = "microstructure"
+        seed = 1
+        [parameters]
+        packing_archive = "packs.nc"
+        packing_group = "packing"
+        rdf_max = 2.0
+        """))
+    monkeypatch.chdir(work)
+    assert main(["run", "packing.toml", "-q", "-o", "packs.nc", "--group", "packing"]) == 0
+    assert main(["run", "ms.toml", "-q", "-o", "packs.nc", "--group", "ms"]) == 0
+    monkeypatch.chdir(elsewhere)
+    capsys.readouterr()
+    assert main(["rerun", str(work / "packs.nc"), "ms", "-q"]) == 0, capsys.readouterr().err
+    assert "identical" in capsys.readouterr().out
+
+
+def test_an_inproc_scheduler_is_refused_at_once_by_the_command_line(capsys):
+    # It cannot be reached from another process: the error came after dask's 60 s hang.
+    start = time.perf_counter()
+    assert main(["run", str(EXAMPLES / "table_6_1.toml"), "-q",
+                 "--scheduler", "inproc://10.0.0.1/123/1"]) == 2
+    err = capsys.readouterr().err
+    assert "in-process (inproc://) scheduler cannot be reached" in err
+    assert "protocol='tcp'" in err
+    assert time.perf_counter() - start < 10.0
+
+
+def test_rerun_takes_a_scheduler(tmp_path, capsys):
+    distributed = pytest.importorskip("distributed")
+    archive = tmp_path / "r.nc"
+    assert main(["run", str(EXAMPLES / "table_6_1.toml"), "-q", "-o", str(archive)]) == 0
+    group = io.list_studies(archive)[0].group
+    with distributed.LocalCluster(n_workers=1, processes=False, protocol="tcp",
+                                  dashboard_address=None) as cluster:
+        capsys.readouterr()
+        assert main(["rerun", str(archive), group, "-q", "--scheduler",
+                     cluster.scheduler_address, "--scheduler-timeout", "10"]) == 0
+    assert "identical" in capsys.readouterr().out
