@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-__all__ = ["axis_label", "label_sparse_log", "not_computed", "place_legend",
-           "plain_log_ticks"]
+__all__ = ["axis_label", "label_points", "label_sparse_log", "log_floor", "not_computed",
+           "place_legend", "plain_log_ticks"]
 
 
 def axis_label(var, units: str | None = None) -> str:
@@ -71,3 +71,29 @@ def label_sparse_log(axis, decades: float = 2.0) -> None:
     minor = ScalarFormatter()
     minor.set_scientific(False)
     axis.set_minor_formatter(minor)
+
+
+def log_floor(values):
+    """A power of ten a decade below the smallest positive of ``values`` (``None`` if none
+    is positive): where the exact zeros are drawn on a log axis."""
+    import numpy as np
+
+    values = np.asarray(values, dtype=float)
+    positive = values[np.isfinite(values) & (values > 0)]
+    if not positive.size:
+        return None
+    return 10.0 ** (np.floor(np.log10(positive.min())) - 1.0)
+
+
+def label_points(ax, labels, x, y) -> None:
+    """Label each point of a work-precision curve with its knob; points of the same value (an
+    adaptive rule meeting several tolerances at its first pass) get one label,
+    ``first...last``."""
+    start = 0
+    for k in range(1, len(labels) + 1):
+        if k < len(labels) and y[k] == y[start]:
+            continue
+        text = labels[start] if k - 1 == start else f"{labels[start]}...{labels[k - 1]}"
+        ax.annotate(text, (x[start], y[start]), fontsize=6, textcoords="offset points",
+                    xytext=(3, 3), annotation_clip=False)
+        start = k

@@ -3,7 +3,7 @@ distribution's moments, quantiles and sampling. It takes the study's Dataset onl
 
 from __future__ import annotations
 
-from solderpaste.plot._common import axis_label as _label
+from solderpaste.plot._common import axis_label as _label, log_floor
 
 __all__ = ["plot_distribution_work_precision"]
 
@@ -16,16 +16,6 @@ _PANELS = (
 _STYLES = ("-", "--")
 
 
-def _log_floor(values):
-    """A power of ten a decade below the smallest positive of ``values`` (``None`` if none
-    is positive): where the exact zeros are drawn on the log axis."""
-    import numpy as np
-
-    values = np.asarray(values, dtype=float)
-    positive = values[np.isfinite(values) & (values > 0)]
-    if not positive.size:
-        return None
-    return 10.0 ** (np.floor(np.log10(positive.min())) - 1.0)
 
 
 def plot_distribution_work_precision(ds):
@@ -49,7 +39,7 @@ def plot_distribution_work_precision(ds):
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for ax, (title, err_name, time_name, marker_dim) in zip(axes[0], panels):
         err_all = np.asarray(ds[err_name].values, dtype=float)
-        floor = _log_floor(err_all)
+        floor = log_floor(err_all)
         zeros = 0
         for d, dist in enumerate(ds["distribution"].values):
             colour = colours[d % len(colours)]

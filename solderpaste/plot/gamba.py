@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from solderpaste.plot._common import label_points, log_floor
+
 __all__ = ["plot_work_precision"]
 
 #: The rules, each (variable prefix, panel title, knob coordinate, label format).
@@ -10,28 +12,8 @@ _RULES = (("gauss_legendre", "product Gauss-Legendre (points per axis)", "order"
           ("genz_malik", "Genz-Malik (tolerance)", "tolerance", "{:.0e}"))
 
 
-def _log_floor(values):
-    """A power of ten a decade below the smallest positive of ``values`` (``None`` if none
-    is positive): where the exact zeros are drawn on a log axis."""
-    import numpy as np
-
-    positive = values[np.isfinite(values) & (values > 0)]
-    if not positive.size:
-        return None
-    return 10.0 ** (np.floor(np.log10(positive.min())) - 1.0)
 
 
-def _label_points(ax, labels, x, y) -> None:
-    """Label each point; points of the same value (an adaptive rule meeting several
-    tolerances at its first pass) get one label, ``first...last``."""
-    start = 0
-    for k in range(1, len(labels) + 1):
-        if k < len(labels) and y[k] == y[start]:
-            continue
-        text = labels[start] if k - 1 == start else f"{labels[start]}...{labels[k - 1]}"
-        ax.annotate(text, (x[start], y[start]), fontsize=6, textcoords="offset points",
-                    xytext=(3, 3), annotation_clip=False)
-        start = k
 
 
 def plot_work_precision(ds):
@@ -53,7 +35,7 @@ def plot_work_precision(ds):
                              squeeze=False, sharex=True, sharey=True)
     errors = np.concatenate([np.ravel(ds[f"{r[0]}_error"].values) for r in rules]) \
         if rules else np.array([])
-    floor = _log_floor(errors)
+    floor = log_floor(errors)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     default = ds.attrs.get("default_averaging")
     estimates = [str(e) for e in ds["estimate"].values]
@@ -82,7 +64,7 @@ def plot_work_precision(ds):
                 ax.plot(wall[zero], np.full(zero.sum(), at), "v", color=colour,
                         fillstyle="none", markersize=7, clip_on=False)
             if estimate == default:
-                _label_points(ax, [fmt.format(v.item()) for v in ds[knob].values[shown]],
+                label_points(ax, [fmt.format(v.item()) for v in ds[knob].values[shown]],
                               wall[shown], y[shown])
         if zero_count:
             ax.plot([], [], "v", color="0.3", fillstyle="none", markersize=7,

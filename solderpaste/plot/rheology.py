@@ -3,8 +3,8 @@
 
 from __future__ import annotations
 
-from solderpaste.plot._common import axis_label as _label, plain_log_ticks as _plain_ticks
-from solderpaste.plot.gamba import _label_points, _log_floor
+from solderpaste.plot._common import axis_label as _label, label_points, log_floor
+from solderpaste.plot._common import plain_log_ticks as _plain_ticks
 
 import itertools
 
@@ -197,7 +197,7 @@ def plot_superposed_work_precision(ds):
     errors = np.concatenate([np.ravel(ds[f"{r[0]}_error"].values) for r in rules]
                             + [np.ravel(ds[f"{r[0]}_error_estimate"].values) for r in rules
                                if f"{r[0]}_error_estimate" in ds]) if rules else np.array([])
-    floor = _log_floor(np.abs(errors))
+    floor = log_floor(np.abs(errors))
     zeros, estimated = 0, False
     for m, model in enumerate(ds["model"].values):
         colour = next(colours)
@@ -217,7 +217,7 @@ def plot_superposed_work_precision(ds):
                 ax.loglog(wall, _positive(np.abs(sub[f"{prefix}_error_estimate"].values)),
                           style[0] + ":", color=colour, ms=3, lw=0.7, fillstyle="none")
             if m == 0:
-                _label_points(ax, [fmt.format(v.item()) for v in ds[knob].values], wall,
+                label_points(ax, [fmt.format(v.item()) for v in ds[knob].values], wall,
                               _positive(y))
     if estimated:
         ax.plot([], [], "k:", marker="o", ms=3, lw=0.7, fillstyle="none",

@@ -3,7 +3,7 @@ Dataset alone."""
 
 from __future__ import annotations
 
-from solderpaste.plot._common import (axis_label as _label, label_sparse_log,
+from solderpaste.plot._common import (axis_label as _label, label_sparse_log, log_floor,
                                       not_computed as _missing, place_legend, plain_log_ticks)
 
 import itertools
@@ -241,15 +241,6 @@ _EVENT_ERRORS = ("count_error", "separation_count_error", "separation_time_error
                  "contact_time_error")
 
 
-def _log_floor(values):
-    """A power of ten a decade below the smallest positive of ``values`` (``None`` if none
-    is positive): where the exact zeros are drawn on a log axis."""
-    import numpy as np
-
-    positive = values[np.isfinite(values) & (values > 0)]
-    if not positive.size:
-        return None
-    return 10.0 ** (np.floor(np.log10(positive.min())) - 1.0)
 
 
 def plot_event_accuracy(ds):
@@ -272,7 +263,7 @@ def plot_event_accuracy(ds):
     steps = ds["time_step"].values
     for ax, key in zip(axes[0], keys):
         err = np.asarray(ds[key].values, dtype=float)
-        floor = _log_floor(err)
+        floor = log_floor(err)
         ax.set_xscale("log")
         positive = np.isfinite(err) & (err > 0)
         zero = err == 0

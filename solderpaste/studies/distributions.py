@@ -327,15 +327,7 @@ class SizeDistributionStudy(Study):
                 put("component_density", D + ("component", "radius"), arr)
         sampled = all("sample" in res for res in results) and results
         coords: dict[str, Any] = {
-            "distribution": ("distribution", labels, {"long_name": "size distribution"}),
-            "distribution_name": ("distribution", [e[1] for e in entries],
-                                  {"long_name": "registry name of the size distribution"}),
-            "distribution_parameters": ("distribution",
-                                        [json.dumps(m.params, sort_keys=True) for m in models],
-                                        {"long_name": "parameters of the size distribution "
-                                                      "(JSON, SI units)"}),
-            "weighting": ("weighting", list(_WEIGHTINGS),
-                          {"long_name": "what the distribution counts: particles or volume"}),
+            **_distribution_coords(labels, entries, models),
             "radius": ("radius", radius, {"units": "m", "long_name": "particle radius"}),
             "probability": ("probability", quantiles,
                             {"units": "1", "long_name": "cumulative probability level"}),
@@ -402,6 +394,22 @@ class SizeDistributionStudy(Study):
             ds.attrs["stencil_thickness"] = float(p["stencil_thickness"])
             ds.attrs["morris_quantile"] = float(p["morris_quantile"])
         return ds
+
+
+def _distribution_coords(labels, entries, models) -> dict[str, Any]:
+    """The coordinates both studies give their ``distribution`` and ``weighting`` dimensions:
+    the label, registry name and parameters (JSON, SI units) of each distribution."""
+    return {
+        "distribution": ("distribution", labels, {"long_name": "size distribution"}),
+        "distribution_name": ("distribution", [e[1] for e in entries],
+                              {"long_name": "registry name of the size distribution"}),
+        "distribution_parameters": ("distribution",
+                                    [json.dumps(m.params, sort_keys=True) for m in models],
+                                    {"long_name": "parameters of the size distribution "
+                                                  "(JSON, SI units)"}),
+        "weighting": ("weighting", list(_WEIGHTINGS),
+                      {"long_name": "what the distribution counts: particles or volume"}),
+    }
 
 
 def _bin_mass(dist, edges):
@@ -1187,15 +1195,7 @@ class DistributionWorkPrecision(Study):
             data_vars[var] = (dims[var], np.stack([np.asarray(r[var]) for r in results]),
                               attrs)
         coords: dict[str, Any] = {
-            "distribution": ("distribution", labels, {"long_name": "size distribution"}),
-            "distribution_name": ("distribution", [e[1] for e in entries],
-                                  {"long_name": "registry name of the size distribution"}),
-            "distribution_parameters": ("distribution",
-                                        [json.dumps(m.params, sort_keys=True) for m in models],
-                                        {"long_name": "parameters of the size distribution "
-                                                      "(JSON, SI units)"}),
-            "weighting": ("weighting", list(_WEIGHTINGS),
-                          {"long_name": "what the distribution counts: particles or volume"}),
+            **_distribution_coords(labels, entries, models),
             "order": ("order", np.asarray(orders), {"units": "1",
                                                     "long_name": "moment order k"}),
             "probability": ("probability", np.asarray(probabilities),

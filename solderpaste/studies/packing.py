@@ -87,6 +87,35 @@ def _o(name: str, units: str, long_name: str, description: str = "") -> Output:
     return Output(name, units, long_name, description)
 
 
+def density_tolerance_error_output(same: str) -> Output:
+    """``density_tolerance_error`` of packing-convergence and relaxation-comparison, whose
+    packings of the same ``same`` (e.g. "N and seed") are compared across tolerances."""
+    return _o("density_tolerance_error", "1", "packing density error from the tolerance",
+              f"|rho - density_reference|, same {same}: against the extrapolated limit of "
+              "zero tolerance where density_reference_exponent is finite, else against rho at "
+              "the tightest tolerance (then 0 there by construction); uncertain by "
+              "density_reference_uncertainty")
+
+
+def density_reference_outputs(per: str) -> tuple[Output, ...]:
+    """The limit of zero tolerance (:func:`tolerance_reference`) as both studies store it, per
+    ``per`` (e.g. "N and seed")."""
+    return (
+        _o("density_reference", "1", "packing density limit of zero tolerance",
+           f"per {per}: rho at the tightest converged tolerance minus the tail c tol^p of "
+           "the fit rho(tol) = rho_inf + c tol^p to the seed mean, where three or more "
+           "converged tolerances give a sound fit; else rho at the tightest tolerance"),
+        _o("density_reference_uncertainty", "1", "standard uncertainty of density_reference",
+           "root sum of squares of one packing's scatter between tolerances (the floor of "
+           "what can be resolved) and of the fitted tail's standard error, or, where nothing "
+           "was extrapolated, of the seed mean's last step between the two tightest "
+           "tolerances"),
+        _o("density_reference_exponent", "1", "exponent p of the density's limit fit",
+           "NaN where nothing was extrapolated (fewer than three converged tolerances, or a "
+           "fit refused: p at its bounds, or residuals beyond one packing's scatter)"),
+    )
+
+
 _O_RHO = _o("packing_density", "1", "packing density", "particle volume over box volume "
             "(5.22), with the radii of the final packing")
 _O_POWDER = _o("powder_packing_density", "1", "packing density of the sampled powder",
@@ -935,25 +964,10 @@ class PackingConvergence(Study):
         _O_RHO, _O_Z, _O_WALL,
         _o("relaxation_time", "s", "wall-clock time of the relaxation alone", ""),
         _O_SWEEPS, _O_ERR, _O_CONV,
-        _o("density_tolerance_error", "1", "packing density error from the tolerance",
-           "|rho - density_reference|, same N and seed: against the extrapolated limit of "
-           "zero tolerance where density_reference_exponent is finite, else against rho at "
-           "the tightest tolerance (then 0 there by construction); uncertain by "
-           "density_reference_uncertainty"),
+        density_tolerance_error_output("N and seed"),
         _o("contact_number_tolerance_error", "1", "contact number error from the tolerance",
            "|z - contact_number_reference|, same N and seed (as density_tolerance_error)"),
-        _o("density_reference", "1", "packing density limit of zero tolerance",
-           "per N and seed: rho at the tightest converged tolerance minus the tail "
-           "c tol^p of the fit rho(tol) = rho_inf + c tol^p to the seed mean, where three or "
-           "more converged tolerances give a sound fit; else rho at the tightest tolerance"),
-        _o("density_reference_uncertainty", "1", "standard uncertainty of density_reference",
-           "root sum of squares of one packing's scatter between tolerances (the floor of "
-           "what can be resolved) and of the fitted tail's standard error, or, where nothing "
-           "was extrapolated, of the seed mean's last step between the two tightest "
-           "tolerances"),
-        _o("density_reference_exponent", "1", "exponent p of the density's limit fit",
-           "NaN where nothing was extrapolated (fewer than three converged tolerances, or a "
-           "fit refused: p at its bounds, or residuals beyond one packing's scatter)"),
+        *density_reference_outputs("N and seed"),
         _o("contact_number_reference", "1", "contact number limit of zero tolerance",
            "as density_reference, for the mean contact number"),
         _o("contact_number_reference_uncertainty", "1",

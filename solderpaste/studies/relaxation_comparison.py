@@ -31,6 +31,7 @@ from typing import Any
 
 from solderpaste.core.parameters import Parameter
 from solderpaste.core.study import ModelSlot, Output, Study
+from solderpaste.studies.packing import density_reference_outputs, density_tolerance_error_output
 from solderpaste.studies.scene import Scene
 from solderpaste.studies.sweep import map_points
 
@@ -122,23 +123,8 @@ class RelaxationComparison(Study):
         _o("sweeps", "1", "relaxation sweeps", "sweeps (rounds over all particles) taken"),
         _o("converged", "1", "whether the relaxation converged",
            "1 if its stopping rule was met, 0 if max_sweeps stopped it"),
-        _o("density_tolerance_error", "1", "packing density error from the tolerance",
-           "|rho - density_reference|, same powder, algorithm and seed: against the "
-           "extrapolated limit of zero tolerance where density_reference_exponent is finite, "
-           "else against rho at the tightest tolerance (then 0 there by construction); "
-           "uncertain by density_reference_uncertainty"),
-        _o("density_reference", "1", "packing density limit of zero tolerance",
-           "per powder, algorithm and seed: rho at the tightest converged tolerance minus the "
-           "tail c tol^p of the fit rho(tol) = rho_inf + c tol^p to the seed mean, where three "
-           "or more converged tolerances give a sound fit; else rho at the tightest tolerance"),
-        _o("density_reference_uncertainty", "1", "standard uncertainty of density_reference",
-           "root sum of squares of one packing's scatter between tolerances (the floor of "
-           "what can be resolved) and of the fitted tail's standard error, or, where nothing "
-           "was extrapolated, of the seed mean's last step between the two tightest "
-           "tolerances"),
-        _o("density_reference_exponent", "1", "exponent p of the density's limit fit",
-           "NaN where nothing was extrapolated (fewer than three converged tolerances, or a "
-           "fit refused: p at its bounds, or residuals beyond one packing's scatter)"),
+        density_tolerance_error_output("powder, algorithm and seed"),
+        *density_reference_outputs("powder, algorithm and seed"),
         _o("density_mean", "1", "packing density, mean over seeds", ""),
         _o("density_std", "1", "packing density, standard deviation over seeds",
            "sample standard deviation (ddof 1); NaN for one seed"),
