@@ -23,6 +23,17 @@ bounds; :func:`assess` turns the optimiser's result into what both report:
 - a :class:`FitConvergenceWarning` for no convergence or a stop short of stationarity, and a
   :class:`FitWarning` for a parameter the data do not determine, a standard error ten times
   the estimate, or two estimates correlated beyond ``|r| > 0.99``.
+
+Weighted and robust fits share the checks of :func:`check_sigma` and :func:`check_loss`: the
+residuals are divided by the per-point standard deviation ``sigma`` (``r_i / sigma_i``, the
+"weighted residuals"), and ``absolute_sigma`` chooses, as in
+:func:`scipy.optimize.curve_fit`, between the covariance scaled by the reduced chi-square
+(``s^2 = SSR_w/(m - p)``) and ``s^2 = 1`` (sigma taken as absolute). With a robust ``loss``
+(``soft_l1``, ``huber``, ``cauchy``, ``arctan``, passed to
+:func:`scipy.optimize.least_squares` with ``f_scale``) :func:`linearised` builds the
+linearised weighted problem at the robust solution: rows scaled by ``sqrt(rho'(z_i))``,
+``z_i = (r_i/(sigma_i f_scale))^2``, the weights of iteratively reweighted least squares, whose
+gradient is the robust cost's; its covariance ``s^2 (J_w^T J_w)^+`` is an approximation.
 """
 
 from __future__ import annotations
@@ -36,8 +47,12 @@ import numpy as np
 from solderpaste.core.errors import ParameterError
 from solderpaste.core.resistance import SeriesConvergenceWarning
 
-__all__ = ["FitConvergenceWarning", "FitFailedError", "FitWarning", "STATIONARY_COSINE",
-           "assess", "covariance", "goodness"]
+__all__ = ["FitConvergenceWarning", "FitFailedError", "FitWarning", "LOSSES",
+           "STATIONARY_COSINE", "assess", "check_loss", "check_sigma", "covariance", "goodness",
+           "linearised", "weighting_attrs"]
+
+#: The losses of :func:`scipy.optimize.least_squares` a fit accepts (``linear``: least squares).
+LOSSES = ("linear", "soft_l1", "huber", "cauchy", "arctan")
 
 #: Largest ``|g_i| / (||J_i|| ||r||)`` at a solution inside the bounds (a least-squares minimum
 #: has 0; the optimiser's ``ftol`` stop leaves about 1e-5 on the fits of the test suite).
@@ -131,9 +146,137 @@ def _at_bound(x, lower, upper, se, active, step) -> np.ndarray:
     return flag.astype(np.int8)
 
 
+def check_sigma(sigma: Any, shape: tuple[int, ...], *, what: str = "fit",
+                units: str = "1", data: str = "the data") -> np.ndarray | None:
+    """The per-point standard deviations ``sigma``, flattened to the data's size (None: none).
+
+    Parameters
+    ----------
+    sigma : float or array_like, optional
+        A scalar (every point the same) or an array of ``shape``; every value finite and > 0.
+    shape : tuple of int
+        The shape of the data (before flattening).
+    what : str
+        The caller, at the head of the message.
+    units : str
+        The residuals' units, for the message.
+    data : str
+        What the data are called, for the message.
+
+    Raises
+    ------
+    ParameterError
+        A non-numeric sigma, one of another shape, or a value not finite and > 0.
+    """
+    if sigma is None:
+        return None
+    if isinstance(sigma, (bool, np.bool_)):
+        raise ParameterError(f"{what}: sigma = {sigma!r} is not allowed; give the standard "
+                             f"deviation of each residual [{units}]: a number > 0 or an array "
+                             f"of {data}'s shape {shape}.")
+    try:
+        s = np.asarray(sigma, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"{what}: sigma = {sigma!r} is not allowed; it must be a real "
+                             f"number > 0 or an array of them [{units}] ({exc}).") from None
+    size = int(np.prod(shape))
+    if s.ndim == 0:
+        s = np.full(size, float(s))
+    elif s.shape != tuple(shape):
+        raise ParameterError(f"{what}: sigma (shape {s.shape}) is not allowed; give one "
+                             f"standard deviation [{units}] per point, an array of {data}'s "
+                             f"shape {tuple(shape)}, or a scalar for all.")
+    s = s.ravel()
+    bad = ~(np.isfinite(s) & (s > 0.0))
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise ParameterError(f"{what}: sigma = {float(s[i])!r} (point {i}) is not allowed; "
+                             f"every standard deviation must be finite and > 0 [{units}] "
+                             "(leave a point out rather than give it sigma = 0 or inf).")
+    return s
+
+
+def check_loss(loss: Any, f_scale: Any, absolute_sigma: Any, *,
+               what: str = "fit") -> tuple[str, float, bool]:
+    """Check ``loss`` (one of :data:`LOSSES`), ``f_scale`` (finite, > 0) and
+    ``absolute_sigma`` (a bool), naming a bad value; returns them."""
+    from solderpaste.core.errors import one_of
+
+    if not isinstance(loss, str) or loss not in LOSSES:
+        raise ParameterError(f"{what}: loss = {loss!r} is not allowed; "
+                             f"{one_of(str(loss), LOSSES)}")
+    if (isinstance(f_scale, (bool, np.bool_)) or not isinstance(f_scale, (int, float,
+                                                                           np.number))
+            or not (math.isfinite(float(f_scale)) and float(f_scale) > 0.0)):
+        raise ParameterError(f"{what}: f_scale = {f_scale!r} is not allowed; the soft margin "
+                             "between inliers and outliers, in units of the weighted residual, "
+                             "must be a finite number > 0 (e.g. 1 with sigma given).")
+    if not isinstance(absolute_sigma, (bool, np.bool_)):
+        raise ParameterError(f"{what}: absolute_sigma = {absolute_sigma!r} is not allowed; it "
+                             "must be True (sigma is absolute: the covariance is not scaled) "
+                             "or False (scaled by the reduced chi-square).")
+    return loss, float(f_scale), bool(absolute_sigma)
+
+
+def _rho_prime(z: np.ndarray, loss: str) -> np.ndarray:
+    """``rho'(z)`` of scipy's losses (``z = (f/f_scale)^2``): the IRLS weights, in (0, 1]."""
+    if loss == "soft_l1":
+        return 1.0 / np.sqrt(1.0 + z)
+    if loss == "huber":
+        return np.where(z <= 1.0, 1.0, 1.0 / np.sqrt(np.maximum(z, 1.0)))
+    if loss == "cauchy":
+        return 1.0 / (1.0 + z)
+    if loss == "arctan":
+        return 1.0 / (1.0 + z * z)
+    return np.ones_like(z)
+
+
+def linearised(result: Any, fun: Any, lower: Sequence[float], upper: Sequence[float],
+               loss: str, f_scale: float) -> Any:
+    """The linearised weighted problem at a robust solution, for :func:`assess`.
+
+    The Jacobian ``J`` of the weighted residuals ``f`` at ``result.x`` (3-point, as the fit's)
+    and both scaled by ``sqrt(rho'(z))``, ``z = (f/f_scale)^2``: the weighted least-squares
+    problem whose solution is the robust one (``J_w^T f_w = J^T rho' f``, the robust cost's
+    gradient), so its covariance ``s^2 (J_w^T J_w)^+`` approximates the estimates'.
+
+    Parameters
+    ----------
+    result : scipy.optimize.OptimizeResult
+        The robust ``least_squares`` result.
+    fun : callable
+        The weighted residuals of the parameters.
+    lower, upper : sequence of float
+        The bounds.
+    loss : str
+        The robust loss (one of :data:`LOSSES` other than ``linear``).
+    f_scale : float
+        Its soft margin.
+
+    Returns
+    -------
+    scipy.optimize.OptimizeResult
+        ``result`` with ``fun`` and ``jac`` replaced by the scaled ones, and ``irls_weight``.
+    """
+    from scipy.optimize import OptimizeResult, least_squares
+
+    # max_nfev = 1: the residuals and Jacobian at the solution, with no step taken
+    at = least_squares(fun, np.asarray(result.x, dtype=float), jac="3-point",
+                       bounds=(np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)),
+                       x_scale="jac", method="trf", max_nfev=1)
+    f = np.asarray(at.fun, dtype=float)
+    w = _rho_prime((f / f_scale) ** 2, loss)
+    root = np.sqrt(w)
+    out = OptimizeResult(dict(result))
+    out["fun"] = root * f
+    out["jac"] = root[:, None] * np.asarray(at.jac, dtype=float)
+    out["irls_weight"] = w
+    return out
+
+
 def assess(result: Any, names: Sequence[str], lower: Sequence[float],
            upper: Sequence[float], owner: str, *, scale: float = 1.0, what: str = "fit",
-           stacklevel: int = 3) -> dict[str, Any]:
+           stacklevel: int = 3, absolute_sigma: bool = False) -> dict[str, Any]:
     """Covariance, at-bound flags, success and warnings of a ``least_squares`` result.
 
     Parameters
@@ -155,6 +298,9 @@ def assess(result: Any, names: Sequence[str], lower: Sequence[float],
         The caller, at the head of the warning (``"fit"``).
     stacklevel : int
         Of the warning, counted from the caller of :func:`assess`'s caller.
+    absolute_sigma : bool
+        True: the covariance is ``(J^T J)^+`` (the residuals are weighted by absolute
+        standard deviations); False: ``s^2 (J^T J)^+`` with ``s^2 = SSR/(m - p)``.
 
     Returns
     -------
@@ -172,7 +318,8 @@ def assess(result: Any, names: Sequence[str], lower: Sequence[float],
     m, p = r.size, x.size
     ssr = float(r @ r)
     dof = m - p
-    cov, undetermined = covariance(jac, ssr / dof if dof > 0 else math.nan)
+    s2 = 1.0 if absolute_sigma else (ssr / dof if dof > 0 else math.nan)
+    cov, undetermined = covariance(jac, s2)
     se = np.sqrt(np.diag(cov))
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = cov / np.outer(se, se)
@@ -245,7 +392,9 @@ def assess(result: Any, names: Sequence[str], lower: Sequence[float],
 def goodness(ssr: float, m: int, p: int) -> dict[str, float]:
     """Goodness-of-fit numbers comparable across models fitted to the same data.
 
-    ``reduced_chi_square = SSR/(m - p)`` (the residual variance ``s^2``), and the Gaussian
+    ``SSR`` is the sum of the squared weighted residuals ``(r_i/sigma_i)^2`` (``sigma = 1``
+    for an unweighted fit): ``reduced_chi_square = SSR/(m - p)`` (the residual variance
+    ``s^2``; about 1 for a right model and right sigma), and the Gaussian
     information criteria ``AIC = m ln(SSR/m) + 2p`` and ``BIC = m ln(SSR/m) + p ln m`` (lower
     is better; only differences between models mean anything). ``-inf`` for an exact fit.
     """
@@ -253,3 +402,17 @@ def goodness(ssr: float, m: int, p: int) -> dict[str, float]:
         base = m * float(np.log(ssr / m)) if m > 0 else math.nan
     return {"reduced_chi_square": ssr / (m - p) if m > p else math.nan,
             "aic": base + 2.0 * p, "bic": base + p * math.log(m)}
+
+
+def weighting_attrs(weighted: bool, absolute_sigma: bool, loss: str,
+                     f_scale: float) -> dict[str, Any]:
+    """What a fit's weighting and loss were, and how its standard errors were found."""
+    how = ("(J_w^T J_w)^+ (sigma absolute)" if absolute_sigma else
+           "s^2 (J_w^T J_w)^+, s^2 = SSR_w/(m - p)")
+    if loss != "linear":
+        how += (f" of the linearised weighted problem at the robust ({loss}) solution, rows "
+                "weighted by sqrt(rho'): approximate")
+    return {"weighted": int(weighted), "absolute_sigma": int(absolute_sigma), "loss": loss,
+            "f_scale": f_scale, "standard_error_method": how,
+            "goodness_of_fit": "reduced_chi_square, aic and bic from the weighted residuals "
+                               "r/sigma (sigma = 1 when not given)"}

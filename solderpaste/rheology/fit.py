@@ -8,6 +8,11 @@ fraction of the reading, and a flow curve spans decades of shear rate, so in the
 errors are even and every point weighs the same (in ``tau`` itself the few highest-rate points
 would decide the fit). ``residuals="absolute"`` fits ``tau`` itself.
 
+Readings of unequal precision are weighted with ``sigma`` (each residual divided by its
+standard deviation: a relative error with ``"log"``, Pa with ``"absolute"``), and outliers
+tamed with a robust ``loss`` (``soft_l1``, ``huber``, ``cauchy``, ``arctan``, with ``f_scale``
+in units of the weighted residual); see :func:`fit`.
+
 The approach is that of :mod:`solderpaste.viscosity.fit` (trust-region reflective
 :func:`scipy.optimize.least_squares` inside the parameters' declared bounds, covariance
 ``s^2 (J^T J)^+`` from the Jacobian at the solution, the checks and warnings of
@@ -50,7 +55,8 @@ def default_free(curve: FlowCurve) -> list[str]:
     return [p.name for p in curve.parameters if p.kind == "float"]
 
 
-def _data(rate: Any, stress: Any, residuals: str) -> tuple[np.ndarray, np.ndarray]:
+def _data(rate: Any, stress: Any, residuals: str) -> tuple[np.ndarray, np.ndarray,
+                                                           tuple[int, ...]]:
     try:
         x = np.asarray(rate, dtype=float)
         y = np.asarray(stress, dtype=float)
@@ -61,6 +67,7 @@ def _data(rate: Any, stress: Any, residuals: str) -> tuple[np.ndarray, np.ndarra
         raise ParameterError(f"fit: shear_rate (shape {x.shape}) and shear_stress (shape "
                              f"{y.shape}) must have the same shape, not only the same "
                              "length: one stress per shear rate.")
+    shape = x.shape
     x, y = x.ravel(), y.ravel()
     for name, v in (("shear_rate", x), ("shear_stress", y)):
         bad = ~np.isfinite(v)
@@ -91,12 +98,13 @@ def _data(rate: Any, stress: Any, residuals: str) -> tuple[np.ndarray, np.ndarra
             f"not allowed ({int(wrong.sum())} of {x.size} points); a flow curve's stress has "
             "the sign of its shear rate (tau(-rate) = -tau(rate)): correct the sign of the "
             "rate or of the stress.")
-    return x, y
+    return x, y, shape
 
 
 def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
         start: Mapping[str, float] | None = None, residuals: str = "log",
-        max_nfev: int | None = None):
+        max_nfev: int | None = None, sigma=None, absolute_sigma: bool = False,
+        loss: str = "linear", f_scale: float = 1.0):
     """Least-squares fit of a flow curve's parameters to a measured flow curve.
 
     Parameters
@@ -119,12 +127,31 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
         (its stress must be negative too); a rate of 0 is refused with either.
     max_nfev : int, optional
         Most residual evaluations of the optimiser (default: scipy's, ``100 p``).
+    sigma : float or array_like, optional
+        Standard deviation of each residual, in the fit's space: the relative error of the
+        stress [1] with ``residuals="log"`` (0.05 for 5 %), the stress's error [Pa] with
+        ``"absolute"``; a scalar for all points or an array of the data's shape, finite and
+        > 0. The fit minimises ``sum (r_i/sigma_i)^2`` (default: every ``sigma_i = 1``).
+    absolute_sigma : bool
+        As in :func:`scipy.optimize.curve_fit`: False (default) scales the covariance by the
+        reduced chi-square ``SSR_w/(m - p)`` (only the ratios of ``sigma`` matter); True takes
+        ``sigma`` as absolute, covariance ``(J_w^T J_w)^+``.
+    loss : {"linear", "soft_l1", "huber", "cauchy", "arctan"}
+        Of :func:`scipy.optimize.least_squares`: ``"linear"`` is least squares; the others
+        lessen the pull of outliers. With a robust loss the standard errors are those of the
+        linearised weighted problem at the robust solution (rows weighted by
+        ``sqrt(rho'(z_i))``, see :mod:`solderpaste.core.fitting`): approximate.
+    f_scale : float
+        The robust loss's soft margin between inliers and outliers, in units of the weighted
+        residual (``r/sigma``; with no sigma, of ``r``: e.g. 0.02 for 1 % scatter with
+        ``"log"``). Default 1.
 
     Returns
     -------
     xarray.Dataset
         Dimension ``observation``: ``shear_rate``, ``shear_stress`` (measured),
-        ``fitted_shear_stress`` and ``residual``. Dimension ``parameter`` (the free names,
+        ``fitted_shear_stress`` and ``residual`` (unweighted; with ``sigma``, also ``sigma``
+        and ``weighted_residual`` ``residual/sigma``). Dimension ``parameter`` (the free names,
         twin ``parameter2``; coordinate ``parameter_units``): ``estimate``, ``standard_error``,
         ``at_bound`` (1 where the estimate sits on a bound of its parameter, where the
         standard error means little: on it to 1e-6, or the unconstrained Gauss-Newton step
@@ -136,8 +163,10 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
         ``model_parameters``), ``free_parameters``, ``fixed_parameters`` (JSON),
         ``residuals``, ``rms_residual``, ``cost``, ``nfev``, ``n_observations``,
         ``degrees_of_freedom`` (``m - p``), ``reduced_chi_square`` (``SSR/(m - p)``),
-        ``aic``, ``bic`` (Gaussian, ``m ln(SSR/m) + 2p`` and ``+ p ln m``), ``success`` (0/1:
-        the optimiser converged *and* the solution is stationary), ``message``.
+        ``aic``, ``bic`` (Gaussian, ``m ln(SSR/m) + 2p`` and ``+ p ln m``; SSR of the
+        weighted residuals ``r_i/sigma_i``), ``success`` (0/1: the optimiser converged *and*
+        the solution is stationary), ``message``, ``weighted`` (0/1: sigma given),
+        ``absolute_sigma`` (0/1), ``loss``, ``f_scale``, ``standard_error_method``.
 
     Warns
     -----
@@ -152,7 +181,9 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
     ------
     ParameterError
         Bad data (shapes differ, non-finite values, a rate of 0, a stress whose sign is not
-        its rate's, values <= 0 with ``residuals="log"``), unknown or non-float names in
+        its rate's, values <= 0 with ``residuals="log"``), a ``sigma`` not finite and > 0 or
+        of another shape, an unknown ``loss``, ``f_scale <= 0``, a non-bool
+        ``absolute_sigma``, unknown or non-float names in
         ``free``, no more points than free parameters, or a solution the curve refuses (e.g.
         a Carreau start with ``eta_0 < eta_inf`` and ``n > 1``, where every trial nearby is
         refused too): the message names the values and what to change.
@@ -176,7 +207,12 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
 
         raise ParameterError(f"fit: residuals = {residuals!r} is not allowed; "
                              f"{one_of(str(residuals), RESIDUALS)}")
-    x, y = _data(shear_rate, shear_stress, residuals)
+    x, y, shape = _data(shear_rate, shear_stress, residuals)
+    from solderpaste.core.fitting import check_loss, check_sigma
+
+    res_units = "1" if residuals == "log" else "Pa"
+    weights = check_sigma(sigma, shape, units=res_units, data="shear_stress")
+    loss, f_scale, absolute_sigma = check_loss(loss, f_scale, absolute_sigma)
     specs = {p.name: p for p in curve.parameters}
     allowed = [name for name, p in specs.items() if p.kind == "float" and p.fittable]
     free = default_free(curve) if free is None else ([free] if isinstance(free, str)
@@ -214,6 +250,8 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
     fixed = {k: v for k, v in curve.params.items() if k not in free}
     target = np.log(y) if residuals == "log" else y
     scale = 1.0 if residuals == "log" else float(np.sqrt(np.mean(y * y)))
+    wscale = scale if weights is None else float(np.sqrt(np.mean(
+        (1.0 / weights if residuals == "log" else y / weights) ** 2)))
     # an inadmissible trial (one the curve refuses, e.g. Carreau with eta_0 < eta_inf and
     # n > 1) is far off: a large finite residual steers away, as for tau <= 0
     penalty = np.full(m, 745.0 if residuals == "log" else 1e3 * max(scale, 1.0))
@@ -233,11 +271,17 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
                 return np.where(tau > 0, np.log(np.where(tau > 0, tau, 1.0)), -745.0) - target
         return tau - target
 
-    from solderpaste.core.fitting import assess, goodness
+    from solderpaste.core.fitting import assess, goodness, linearised, weighting_attrs
 
-    result = least_squares(model_residuals, np.array(x0), jac="3-point",
+    if weights is None:
+        objective = model_residuals
+    else:
+        def objective(theta):
+            return model_residuals(theta) / weights
+
+    result = least_squares(objective, np.array(x0), jac="3-point",
                            bounds=(np.array(lower), np.array(upper)), x_scale="jac",
-                           method="trf", max_nfev=max_nfev)
+                           method="trf", max_nfev=max_nfev, loss=loss, f_scale=f_scale)
     try:
         fitted_curve, tau_fit = evaluate(result.x)
     except ParameterError as exc:
@@ -251,12 +295,21 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
             "(free=[...]).") from None
     with np.errstate(divide="ignore"):
         res = target - (np.log(tau_fit) if residuals == "log" else tau_fit)
-    found = assess(result, free, lower, upper, curve._owner(), scale=scale)
-    ssr, cov = found["ssr"], found["covariance"]
+    if loss != "linear":
+        result_se = linearised(result, objective, lower, upper, loss, f_scale)
+    else:
+        result_se = result
+    found = assess(result_se, free, lower, upper, curve._owner(), scale=wscale,
+                   absolute_sigma=absolute_sigma)
+    cov = found["covariance"]
+    if weights is None and loss == "linear":
+        ssr = ssr_w = found["ssr"]
+    else:
+        ssr = float(res @ res)
+        ssr_w = ssr if weights is None else float((res / weights) @ (res / weights))
     names = np.array(free, dtype=str)
     units = np.array([specs[n].units for n in free], dtype=str)
     at_bound = found["at_bound"]
-    res_units = "1" if residuals == "log" else "Pa"
     ds = xr.Dataset(
         data_vars={
             "shear_rate": ("observation", x, {"units": "1/s", "long_name": "shear rate"}),
@@ -287,6 +340,13 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
                 "parameter_units": ("parameter", units,
                                     {"long_name": "units of the free parameter"})},
     )
+    if weights is not None:
+        ds["sigma"] = ("observation", weights, {
+            "units": res_units, "long_name": "standard deviation of the residual",
+            "description": "relative error of the stress" if residuals == "log" else
+                           "error of the stress"})
+        ds["weighted_residual"] = ("observation", res / weights, {
+            "units": "1", "long_name": "residual / sigma"})
     if len(set(units.tolist())) == 1:  # one unit for all: say it on the variables too
         for var in ("estimate", "standard_error"):
             ds[var].attrs["units"] = str(units[0])
@@ -302,8 +362,10 @@ def fit(curve, shear_rate, shear_stress, *, free: Sequence[str] | None = None,
         "nfev": int(result.nfev),
         "n_observations": m,
         "degrees_of_freedom": m - p,
-        **goodness(ssr, m, p),
+        **goodness(ssr_w, m, p),
         "success": found["success"],
         "message": found["message"],
+        **weighting_attrs(weights is not None, absolute_sigma, loss, f_scale),
     })
     return ds
+

@@ -586,11 +586,11 @@ _FIT_FIXED = ("measured_shear_stress", "fitted_shear_stress", "residual", "rms_r
               "wall_time", "shear_rate", "model", "model_name", "model_parameters", "observation",
               "fit_success", "fit_message", "fit_evaluations", "at_bound_parameters",
               "free_parameters", "parameter", "parameter2", "correlation", "n_observations",
-              "degrees_of_freedom", "reduced_chi_square", "aic", "bic", "fit_warning")
+              "degrees_of_freedom", "reduced_chi_square", "aic", "bic", "fit_warning", "sigma")
 
 
-def _fit_point(name: str, params: dict[str, Any], free, rate, stress, residuals: str, *,
-               seed=None):
+def _fit_point(name: str, params: dict[str, Any], free, rate, stress, residuals: str,
+               weighting: dict[str, Any] | None = None, *, seed=None):
     from solderpaste.core.registry import get_registry
     from solderpaste.rheology.fit import fit
 
@@ -606,7 +606,7 @@ def _fit_point(name: str, params: dict[str, Any], free, rate, stress, residuals:
         # recorded and given again by the parent: a warning in a worker would not reach it
         warnings.simplefilter("always", FitWarning)
         try:
-            ds = fit(curve, rate, stress, free=free, residuals=residuals)
+            ds = fit(curve, rate, stress, free=free, residuals=residuals, **(weighting or {}))
         except FitFailedError as exc:
             nan = np.full(len(free), np.nan)
             return {"parameters": list(free), "estimate": nan, "standard_error": nan,
@@ -707,6 +707,25 @@ def _warn_unconverged_fits(labels, names, results) -> None:
             "plateau off to infinity).", FitConvergenceWarning, stacklevel=3)
 
 
+class _ScalarOrFloats(Parameter):
+    """A ``floats`` parameter that also takes one number (for every point): ``sigma``."""
+
+    def validate(self, value: Any, owner: str) -> Any:
+        import numbers
+
+        if isinstance(value, (numbers.Real, str)) and not isinstance(value, bool):
+            from solderpaste.core.errors import ParameterError
+
+            try:
+                return super().validate([value], owner)
+            except ParameterError:
+                self._fail(value, owner)
+        return super().validate(value, owner)
+
+    def allowed(self) -> str:
+        return "a finite real number > 0, or a list of them, one per point (or unset)"
+
+
 class FlowCurveFit(Study):
     """Least-squares fits of flow curves to a measured flow curve, with standard errors.
 
@@ -731,6 +750,17 @@ class FlowCurveFit(Study):
     option, else its name with the values it holds fixed (``cross(rate_exponent=1)``);
     starting values are in ``model_parameters`` and added to the label (``start: ...``)
     only to tell apart curves that would share one.
+
+    ``sigma`` weights the points (the standard deviation of each residual: a relative error
+    [1] with ``residuals = 'log'``, Pa with ``'absolute'``; one number for all or a list, one
+    per point), ``absolute_sigma`` says whether it is absolute (as
+    :func:`scipy.optimize.curve_fit`), and ``loss``/``f_scale`` choose a robust loss of
+    :func:`scipy.optimize.least_squares`; see :func:`solderpaste.rheology.fit.fit`. The
+    Dataset records them: the variable ``sigma`` (along ``observation``, with its units) and
+    the attributes ``weighted``, ``absolute_sigma``, ``loss``, ``f_scale`` and
+    ``standard_error_method`` (with a robust loss the standard errors are approximate, from
+    the linearised weighted problem); ``reduced_chi_square``, ``aic`` and ``bic`` are of the
+    weighted residuals ``r/sigma``.
     """
 
     name = "flow-curve-fit"
@@ -748,6 +778,17 @@ class FlowCurveFit(Study):
                   optional=True),
         Parameter("residuals", "log", "", "fit ln tau ('log': relative errors) or tau itself "
                   "('absolute')", kind="str", choices=("log", "absolute")),
+        _ScalarOrFloats("sigma", None, "", "standard deviation of each residual: relative "
+                        "error [1] with residuals = 'log', Pa with 'absolute'; one value for "
+                        "all points or one per point (default: unweighted)", kind="floats",
+                        optional=True, low=0.0, low_inclusive=False),
+        Parameter("absolute_sigma", False, "", "sigma is absolute (true: covariance not "
+                  "scaled by the reduced chi-square), as scipy's curve_fit", kind="bool"),
+        Parameter("loss", "linear", "", "loss of scipy.optimize.least_squares ('linear': "
+                  "least squares; the others are robust to outliers)", kind="str",
+                  choices=("linear", "soft_l1", "huber", "cauchy", "arctan")),
+        Parameter("f_scale", 1.0, "", "soft margin of a robust loss, in units of the weighted "
+                  "residual r/sigma", low=0.0, low_inclusive=False),
     )
     outputs = (
         Output("parameters", "", "fitted parameters",
@@ -778,6 +819,16 @@ class FlowCurveFit(Study):
         if rate.size != stress.size:
             raise SceneError(f"flow-curve-fit: shear_rate ({rate.size} values) and shear_stress "
                              f"({stress.size}) must have one stress per rate.")
+        sigma = p.get("sigma")
+        if sigma is not None:
+            sigma = np.asarray(sigma, dtype=float)
+            if sigma.size == 1:
+                sigma = float(sigma[0])
+            elif sigma.size != rate.size:
+                raise SceneError(f"flow-curve-fit: sigma ({sigma.size} values) must have one "
+                                 f"value per measurement ({rate.size}), or one for all.")
+        weighting = {"sigma": sigma, "absolute_sigma": bool(p.get("absolute_sigma", False)),
+                     "loss": p.get("loss", "linear"), "f_scale": float(p.get("f_scale", 1.0))}
         choices = scene.models["flow-curve"]
         reg = get_registry()
         tasks, specs = [], {}
@@ -799,7 +850,8 @@ class FlowCurveFit(Study):
                             f"{specs[spec.name].units!r} for one curve and in {spec.units!r} "
                             f"for {choice.name!r}; fit them in separate scenes.")
                     specs[spec.name] = spec
-            tasks.append((choice.name, choice.params, free, rate, stress, p["residuals"]))
+            tasks.append((choice.name, choice.params, free, rate, stress, p["residuals"],
+                          weighting))
         labels = _fit_labels(choices, [t[2] for t in tasks])
         try:
             results = map_points(_fit_point, tasks, executor=executor, seed=scene.seed,
@@ -883,8 +935,10 @@ class FlowCurveFit(Study):
         chi_units = res_units if res_units == "1" else "Pa2"
         data_vars["reduced_chi_square"] = (
             "model", np.array([r["reduced_chi_square"] for r in results]),
-            {"units": chi_units, "long_name": "residual variance SSR/(m - p)",
-             "description": "on the log residuals (residuals = 'log'): comparable across "
+            {"units": "1" if sigma is not None else chi_units,
+             "long_name": "residual variance SSR/(m - p)",
+             "description": "of the weighted residuals r/sigma (sigma = 1 when not given; on "
+                            "the log residuals with residuals = 'log'): comparable across "
                             "curves fitted to the same data"})
         for key, words in (("aic", "Akaike information criterion m ln(SSR/m) + 2p"),
                            ("bic", "Bayesian information criterion m ln(SSR/m) + p ln m")):
@@ -908,6 +962,15 @@ class FlowCurveFit(Study):
                                      {"long_name": "fitted parameters (JSON list)"})
         coords["parameter"] = ("parameter", names, {"long_name": "fitted parameter"})
         coords["parameter2"] = ("parameter2", list(names), {"long_name": "fitted parameter"})
+        if sigma is not None:
+            data_vars["sigma"] = ("observation", np.broadcast_to(sigma, rate.shape).copy(), {
+                "units": res_units, "long_name": "standard deviation of the residual",
+                "description": "the fit's weights 1/sigma^2 (relative error with residuals = "
+                               "'log')"})
         ds = xr.Dataset(data_vars, coords=coords)
         ds.attrs["residuals"] = p["residuals"]
+        from solderpaste.core.fitting import weighting_attrs
+
+        ds.attrs.update(weighting_attrs(sigma is not None, weighting["absolute_sigma"],
+                                        weighting["loss"], weighting["f_scale"]))
         return ds

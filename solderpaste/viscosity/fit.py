@@ -5,6 +5,9 @@
 ``ln eta_r``: measurement errors of viscosity are multiplicative (a few per cent of the value,
 across decades of ``eta_r``), so in the logarithm they are homoscedastic and every point weighs
 the same; in ``eta_r`` itself the few points nearest ``phi_m`` would dominate the fit.
+Readings of unequal precision (e.g. 15 % scatter near ``phi_m``, 1 % in the dilute range) are
+weighted with ``sigma``, the relative error of each ``eta_r``, and outliers tamed with a robust
+``loss``; see :func:`fit`.
 
 scipy.optimize and xarray are imported only when :func:`fit` is called.
 """
@@ -83,7 +86,8 @@ def _clip_start(x0: float, lo: float, hi: float) -> float:
     return min(max(x0, lo), hi)
 
 
-def fit(model, phi, eta_r, *, free, phi_m=None, max_nfev=None):
+def fit(model, phi, eta_r, *, free, phi_m=None, max_nfev=None, sigma=None,
+        absolute_sigma=False, loss="linear", f_scale=1.0):
     """Least-squares fit of a viscosity model's parameters to measured relative viscosity.
 
     Minimises ``sum (ln eta_r,measured - ln eta_r,model)^2`` (multiplicative measurement
@@ -107,12 +111,32 @@ def fit(model, phi, eta_r, *, free, phi_m=None, max_nfev=None):
         Given to a model that does not use it (e.g. Einstein's), it is ignored with a warning.
     max_nfev : int, optional
         Most residual evaluations of the optimiser (default: scipy's, ``100 p``).
+    sigma : float or array_like [1], optional
+        Standard deviation of each residual of ``ln eta_r``: the relative error of each
+        measured ``eta_r`` (0.05 for 5 %); a scalar for all points or an array of ``eta_r``'s
+        shape, finite and > 0. The fit minimises ``sum (r_i/sigma_i)^2`` (default: every
+        ``sigma_i = 1``).
+    absolute_sigma : bool
+        As in :func:`scipy.optimize.curve_fit`: False (default) scales the covariance by the
+        reduced chi-square ``SSR_w/(m - p)`` (only the ratios of ``sigma`` matter); True takes
+        ``sigma`` as absolute, covariance ``(J_w^T J_w)^+``.
+    loss : {"linear", "soft_l1", "huber", "cauchy", "arctan"}
+        Of :func:`scipy.optimize.least_squares`: ``"linear"`` is least squares; the others
+        lessen the pull of outliers. With a robust loss the standard errors are those of the
+        linearised weighted problem at the robust solution (rows weighted by
+        ``sqrt(rho'(z_i))``, see :mod:`solderpaste.core.fitting`): approximate.
+    f_scale : float
+        The robust loss's soft margin between inliers and outliers, in units of the weighted
+        residual (``r/sigma``; with no sigma, of ``ln eta_r``: e.g. 0.02 for 1 % scatter).
+        Default 1.
 
     Returns
     -------
     xarray.Dataset
         Dimension ``observation``: ``solid_fraction``, ``relative_viscosity`` (measured),
-        ``fitted_relative_viscosity`` and ``residual`` (``ln`` measured minus ``ln`` fitted).
+        ``fitted_relative_viscosity`` and ``residual`` (``ln`` measured minus ``ln`` fitted,
+        unweighted; with ``sigma``, also ``sigma`` and ``weighted_residual``
+        ``residual/sigma``).
         Dimension ``parameter`` (string coordinate of the free names, and its twin
         ``parameter2``): ``estimate``, ``standard_error``, ``at_bound``, ``covariance`` and
         ``correlation``. The covariance is ``s^2 (J^T J)^+`` from the Jacobian ``J`` of the
@@ -123,7 +147,9 @@ def fit(model, phi, eta_r, *, free, phi_m=None, max_nfev=None):
         model's provenance (``model_kind``, ``model_name``, ``model_parameters`` with the
         fitted values), ``fixed_parameters`` (JSON), ``rms_log_residual``, ``cost``, ``nfev``,
         ``n_observations``, ``degrees_of_freedom`` (``m - p``), ``reduced_chi_square``,
-        ``aic``, ``bic``, ``success`` (0/1: converged *and* stationary), ``message``.
+        ``aic``, ``bic`` (these three from the weighted residuals ``r_i/sigma_i``),
+        ``success`` (0/1: converged *and* stationary), ``message``, ``weighted`` (0/1: sigma
+        given), ``absolute_sigma`` (0/1), ``loss``, ``f_scale``, ``standard_error_method``.
 
     Warns
     -----
@@ -144,9 +170,10 @@ def fit(model, phi, eta_r, *, free, phi_m=None, max_nfev=None):
         unknown or non-float names in ``free``, a numerical setting in ``free`` (Sudduth's
         ``rtol``), ``phi_m`` and ``crowding_factor`` free together (with ``k`` set the model
         does not depend on ``phi_m``), a model with no float parameter and no
-        ``phi_m`` (nothing to fit), ``phi_m`` missing or outside the data, or no more data
-        points than free parameters. The solid fractions are checked before the optimiser
-        starts.
+        ``phi_m`` (nothing to fit), ``phi_m`` missing or outside the data, no more data
+        points than free parameters, a ``sigma`` not finite and > 0 or of another shape, an
+        unknown ``loss``, ``f_scale <= 0`` or a non-bool ``absolute_sigma``. The solid
+        fractions are checked before the optimiser starts.
 
     Examples
     --------
@@ -161,8 +188,12 @@ def fit(model, phi, eta_r, *, free, phi_m=None, max_nfev=None):
     import xarray as xr
     from scipy.optimize import least_squares
 
+    from solderpaste.core.fitting import check_loss, check_sigma
+
     model = _model(model)
     x, y = _data(phi, eta_r)
+    weights = check_sigma(sigma, np.shape(eta_r), data="eta_r")
+    loss, f_scale, absolute_sigma = check_loss(loss, f_scale, absolute_sigma)
     if isinstance(free, str):
         free = [free]
     free = list(free)
@@ -281,15 +312,30 @@ def fit(model, phi, eta_r, *, free, phi_m=None, max_nfev=None):
     def residuals(theta):
         return evaluate(theta)[1] - log_y
 
-    from solderpaste.core.fitting import assess, goodness
+    from solderpaste.core.fitting import assess, goodness, linearised, weighting_attrs
 
-    result = least_squares(residuals, np.array(start), jac="3-point",
+    if weights is None:
+        objective = residuals
+    else:
+        def objective(theta):
+            return residuals(theta) / weights
+
+    result = least_squares(objective, np.array(start), jac="3-point",
                            bounds=(np.array(lower), np.array(upper)), x_scale="jac",
-                           method="trf", max_nfev=max_nfev)
+                           method="trf", max_nfev=max_nfev, loss=loss, f_scale=f_scale)
     fitted_model, log_fit = evaluate(result.x)
     res = log_y - log_fit
-    found = assess(result, free, lower, upper, model._owner())
-    ssr, cov = found["ssr"], found["covariance"]
+    result_se = result if loss == "linear" else linearised(result, objective, lower, upper,
+                                                           loss, f_scale)
+    found = assess(result_se, free, lower, upper, model._owner(),
+                   scale=1.0 if weights is None else float(np.sqrt(np.mean(weights ** -2))),
+                   absolute_sigma=absolute_sigma)
+    cov = found["covariance"]
+    if weights is None and loss == "linear":
+        ssr = ssr_w = found["ssr"]
+    else:
+        ssr = float(res @ res)
+        ssr_w = ssr if weights is None else float((res / weights) @ (res / weights))
 
     estimate = result.x.astype(float)
     names = np.array(free, dtype=str)
@@ -329,6 +375,12 @@ def fit(model, phi, eta_r, *, free, phi_m=None, max_nfev=None):
                 "parameter_units": ("parameter", units,
                                     {"long_name": "units of the free parameter"})},
     )
+    if weights is not None:
+        ds["sigma"] = ("observation", weights, {
+            "units": "1", "long_name": "standard deviation of the residual",
+            "description": "relative error of the measured relative viscosity"})
+        ds["weighted_residual"] = ("observation", res / weights, {
+            "units": "1", "long_name": "residual / sigma"})
     if (units == "1").all():  # the usual case: every free parameter is dimensionless
         for var in ("estimate", "standard_error", "covariance"):
             ds[var].attrs["units"] = "1"
@@ -342,9 +394,10 @@ def fit(model, phi, eta_r, *, free, phi_m=None, max_nfev=None):
         "nfev": int(result.nfev),
         "n_observations": m,
         "degrees_of_freedom": m - p,
-        **goodness(ssr, m, p),
+        **goodness(ssr_w, m, p),
         "success": found["success"],
         "message": found["message"],
+        **weighting_attrs(weights is not None, absolute_sigma, loss, f_scale),
     })
     if uses_phi_m and PHI_M not in free:
         ds.attrs["phi_m"] = phi_m
