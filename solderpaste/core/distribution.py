@@ -19,7 +19,7 @@ kernel                      what                                                
 ``_ppf(q)``                 quantile for ``0 < q < 1``; default: bracketed bisection    no
 ``_isf(p)``                 quantile ``ppf(1 - p)`` accurate for tiny ``p``             no
 ``_partial_moment``         ``∫_0^r s^k f(s) ds`` [m^k]; default: quadrature            no
-``_upper_partial_moment``   ``∫_r^high s^k f(s) ds`` [m^k]; default ``E[R^k] - ...``  no
+``_upper_partial_moment``   ``∫_r^high s^k f(s) ds`` [m^k]; default E[R^k] minus it     no
 ``_weighted_cdf``, ``_sf``  cdf, sf of the ``r^k``-weighted view; default over E[R^k]   no
 ``_moment(k)``              ``E[R^k]`` [m^k]; default ``_partial_moment(k, high)``      no
 ``_atoms()``                point masses ``(radii, probabilities)``; default none       no
