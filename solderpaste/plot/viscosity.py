@@ -242,18 +242,50 @@ def plot_viscosity_ratio(ds):
 
 
 def plot_work_precision(ds):
-    """Maximum relative error against wall time, one line per exponent n (log-log)."""
+    """Maximum relative error against wall time, one line per exponent n (log-log).
+
+    With an ``integrator`` dimension (a study comparing integrators) the colour is the exponent and
+    the line style and marker the method: one legend for each. Points a method did not
+    compute (NaN: see the Dataset's ``skip_reason``) leave gaps; a method none of whose
+    points was computed keeps its legend entry, marked "(none computed)"."""
     import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
 
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
-    for n in ds["n"].values:
-        sub = ds.sel(n=n)
-        ax.loglog(sub["wall_time"].values, sub["max_relative_error"].values, "o-",
-                  label=f"n = {n:g} vs {str(sub['reference_model'].values)}")
+    if "integrator" not in ds.dims:
+        for n in ds["n"].values:
+            sub = ds.sel(n=n)
+            ax.loglog(sub["wall_time"].values, sub["max_relative_error"].values, "o-",
+                      label=f"n = {n:g} vs {str(sub['reference_model'].values)}")
+        ax.legend(fontsize=7)
+    else:
+        import numpy as np
+
+        colours = [c for c, _ in _line_styles(ds.sizes["n"])]
+        markers = ("o", "s", "^", "D", "v", "P", "X", "*")
+        methods = [str(m) for m in ds["integrator"].values]
+        for a, method in enumerate(methods):
+            style, marker = LINE_STYLES[a % len(LINE_STYLES)], markers[a % len(markers)]
+            for i, n in enumerate(ds["n"].values):
+                sub = ds.isel(integrator=a, n=i)
+                ax.loglog(sub["wall_time"].values, sub["max_relative_error"].values,
+                          linestyle=style, marker=marker, color=colours[i], markersize=4)
+        by_n = [Line2D([], [], color=colours[i], marker="o",
+                       label=f"n = {n:g} vs {str(ds['reference_model'].values[i])}")
+                for i, n in enumerate(ds["n"].values)]
+        computed = np.isfinite(ds["max_relative_error"].values).reshape(len(methods), -1)
+        by_method = [Line2D([], [], color="0.3", linestyle=LINE_STYLES[a % len(LINE_STYLES)],
+                            marker=markers[a % len(markers)],
+                            label=method + ("" if computed[a].any() else " (none computed)"))
+                     for a, method in enumerate(methods)]
+        first = ax.legend(handles=by_n, fontsize=7, loc="upper right", title="exponent",
+                          title_fontsize=7)
+        ax.add_artist(first)
+        ax.legend(handles=by_method, fontsize=7, loc="lower left", title="integrator",
+                  title_fontsize=7)
     ax.set_xlabel(_label(ds["wall_time"]))
     ax.set_ylabel(_label(ds["max_relative_error"]))
     ax.set_title(ds.attrs.get("title", ""), fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
     fig.tight_layout()
     return fig

@@ -445,8 +445,20 @@ class ViscosityRatio(_ViscosityStudy):
         return ds
 
 
+#: The reference named for an exponent without a closed form in the catalogue: the integral
+#: of (6.10) in closed form (see _exact_log_relative_viscosity).
+_EXACT_INTEGRAL = "exact-integral"
+#: The integrators the work-precision study compares (SudduthModel's ``method`` choices).
+_METHODS = ("DOP853", "RK45", "LSODA", "Radau")
+#: The start of SudduthModel's warning before a Radau run of more than 5 000 steps (a regular
+#: expression, matched from the start of the message, which names the model first).
+_SLOW_RADAU = r".*method = 'Radau' at rtol"
+
+
 def _closed_form_for(n: float, intrinsic: float):
-    """The closed form of (6.10) with k = 1/phi_m at exponent ``n``: (name, parameters)."""
+    """The closed form of (6.10) with k = 1/phi_m at exponent ``n``: (name, parameters) of a
+    catalogue model, or (``"exact-integral"``, None) for the other n in [0, 5], which are
+    compared with :func:`_exact_log_relative_viscosity`."""
     if n == 0.0:
         return "arrhenius", {"intrinsic_viscosity": intrinsic}
     if n == 2.0:
@@ -455,44 +467,117 @@ def _closed_form_for(n: float, intrinsic: float):
         return "krieger-dougherty", {"intrinsic_viscosity": intrinsic}
     if 1.0 < n < 2.0:
         return "modified-n", {"n": n, "intrinsic_viscosity": intrinsic}
-    raise SceneError(f"viscosity-work-precision: exponent n = {n!r} has no closed form in the "
-                     "catalogue; use n = 0 or 1 <= n <= 2.")
+    if 0.0 <= n <= 5.0:
+        return _EXACT_INTEGRAL, None
+    raise SceneError(f"viscosity-work-precision: exponent n = {n!r} is outside [0, 5], the "
+                     "range of the sudduth model; give n in [0, 5].")
 
 
-def _work_precision_point(params: dict[str, Any], n: float, rtol: float, phi, phi_m: float,
-                          repeats: int, *, seed=None):
+def _two_product(a: float, b):
+    """``(p, e)``: ``p = fl(a b)`` and ``p + e = a b`` exactly (Dekker's product; Python 3.11
+    has no fma), for a float ``a`` and a float array ``b`` with ``|a b| < 1e300``."""
+    split = 134217729.0  # 2^27 + 1: splits a double into two 26-bit halves
+
+    def halves(x):
+        c = split * x
+        high = c - (c - x)
+        return high, x - high
+
+    p = a * b
+    a_hi, a_lo = halves(a)
+    b_hi, b_lo = halves(b)
+    return p, ((a_hi * b_hi - p) + a_hi * b_lo + a_lo * b_hi) + a_lo * b_lo
+
+
+def _exact_log_relative_viscosity(n: float, intrinsic: float, phi, phi_m: float):
+    r"""``ln eta_r`` [1] of (6.10) with :math:`k = 1/\phi_m` in closed form, for any n:
+    :math:`[\eta]\phi_m\,\mathrm{expm1}(a s)/a` with :math:`a = n - 1` and
+    :math:`s = -\ln(1 - \phi/\phi_m)` (``[eta] phi_m s`` at a = 0), the integral
+    :math:`y(s)` of :class:`~solderpaste.viscosity.sudduth.SudduthModel` times
+    :math:`[\eta]\phi_m`, at the same ``s`` and the same float ``a`` as the model's.
+
+    :math:`a s` is carried as the exact sum ``p + e`` of :func:`_two_product`, and
+    :math:`\mathrm{expm1}(p + e) = \mathrm{expm1}(p) + e\,e^p` to within :math:`e^2`: the
+    relative error is 1.4 ulp at most (measured against mpmath, n in [0, 5], ``phi/phi_m`` up
+    to 1 - 1e-13), where rounding :math:`a s` alone would cost up to :math:`a s/2` ulp: 32 ulp,
+    7e-15, at n = 4.5 within 1e-9 of ``phi_m``, 7 % of the finest ``rtol``.
+    """
+    import numpy as np
+
+    from solderpaste.core.viscosity import log1m_ratio
+
+    s = -np.asarray(log1m_ratio(np.asarray(phi, dtype=float), phi_m), dtype=float)
+    a = n - 1.0
+    scale = intrinsic * phi_m
+    if a == 0.0:
+        return scale * s
+    p, e = _two_product(a, s)
+    return scale * ((np.expm1(p) + e * np.exp(p)) / a)
+
+
+def _work_precision_point(params: dict[str, Any], method: str, n: float, rtol: float, phi,
+                          phi_m: float, repeats: int, allow_slow: bool, *, seed=None):
+    import warnings
+
     import numpy as np
 
     from solderpaste.core.registry import get_registry
 
     reg = get_registry()
-    model = reg.load("viscosity", "sudduth", **{**params, "n": n, "rtol": rtol})
+    model = reg.load("viscosity", "sudduth", **{**params, "method": method, "n": n,
+                                                "rtol": rtol})
     ref_name, ref_params = _closed_form_for(n, model.intrinsic_viscosity)
-    reference = reg.load("viscosity", ref_name, **ref_params)
     phi = np.asarray(phi, dtype=float)
-    # One untimed evaluation first: the first call in a process imports scipy.integrate and
-    # builds the integrator (0.6-1.6 s against 1-10 ms), which ``wall_time`` would otherwise
-    # charge to the first timed point when ``repeats`` is 1.
-    model.log_relative_viscosity(phi[:1], phi_m)
     best = np.inf
-    for _ in range(repeats):
-        start = time.perf_counter()
-        got = model.log_relative_viscosity(phi, phi_m)
-        best = min(best, time.perf_counter() - start)
-    exact = reference.log_relative_viscosity(phi, phi_m)
+    with warnings.catch_warnings():
+        # The model warns before the first step of a Radau run that would take seconds: as
+        # an error here the point is skipped at no cost, unless the scene allows it.
+        warnings.filterwarnings("ignore" if allow_slow else "error", message=_SLOW_RADAU,
+                                category=RuntimeWarning)
+        try:
+            # One untimed evaluation first: the first call in a process imports
+            # scipy.integrate and builds the integrator (0.6-1.6 s against 1-10 ms), which
+            # ``wall_time`` would otherwise charge to the first timed point when ``repeats``
+            # is 1.
+            model.log_relative_viscosity(phi[:1], phi_m)
+            for _ in range(repeats):
+                start = time.perf_counter()
+                got = model.log_relative_viscosity(phi, phi_m)
+                best = min(best, time.perf_counter() - start)
+        except RuntimeWarning as slow:
+            return {"max_relative_error": math.nan, "wall_time": math.nan,
+                    "reference": ref_name,
+                    "skipped": f"skipped as slow: {slow} Set allow_slow_radau = true in the "
+                               "scene's [parameters] to run it."}
+    if ref_params is None:
+        exact = _exact_log_relative_viscosity(n, model.intrinsic_viscosity, phi, phi_m)
+    else:
+        exact = reg.load("viscosity", ref_name, **ref_params).log_relative_viscosity(phi, phi_m)
     with np.errstate(invalid="ignore", divide="ignore"):
         rel = np.abs(got - exact) / np.where(exact == 0, 1.0, np.abs(exact))
     return {"max_relative_error": float(np.max(rel)), "wall_time": best,
-            "reference": ref_name}
+            "reference": ref_name, "skipped": ""}
 
 
 class ViscosityWorkPrecision(Study):
     """Error against run time of Sudduth's differential form (6.10) integrated numerically.
 
-    For each exponent ``n`` and relative tolerance ``rtol``, the integrated ``ln eta_r`` is
-    compared with its closed form (Arrhenius n = 0, Krieger–Dougherty n = 1, (6.14) for
-    1 < n < 2, Mooney n = 2) over solid fractions reaching to ``1 - closeness`` of ``phi_m``,
-    where the integrand is stiffest.
+    For each integrator ``method``, exponent ``n`` and relative tolerance ``rtol``, the
+    integrated ``ln eta_r`` is compared with its closed form (Arrhenius n = 0,
+    Krieger–Dougherty n = 1, (6.14) for 1 < n < 2, Mooney n = 2, and for the other n in
+    [0, 5] the integral :math:`[\\eta]\\phi_m\\,\\mathrm{expm1}((n-1)s)/(n-1)`,
+    :math:`s = -\\ln(1 - \\phi/\\phi_m)`, to a few ulp) over solid fractions reaching to
+    ``1 - closeness`` of ``phi_m``, where the integrand is stiffest.
+
+    ``method`` unset integrates with the model's own method (``DOP853`` unless its table
+    names another): the Dataset has no ``method`` dimension, only a scalar ``method``
+    coordinate. A list (even of one) adds the dimension ``method``, first: the variables are
+    ``(method, n, rtol)``, and each method's values are those of a scene naming that method
+    alone. A point a method cannot compute is NaN, not a failed scene, and the variable
+    ``skip_reason`` (present only then; empty where computed) says why: RK45 and LSODA refuse
+    ``rtol < 1e-12``, and a Radau run the model warns would take more than 5 000 steps
+    (seconds each) is skipped unless ``allow_slow_radau`` is true. The attribute
+    ``skipped_points`` counts them.
     """
 
     name = "viscosity-work-precision"
@@ -502,9 +587,15 @@ class ViscosityWorkPrecision(Study):
                              default=({"name": "sudduth"},), swept_dimensions=False,
                              description="the integrating model (sudduth and its options)"),)
     parameters = (
-        Parameter("n", [0.0, 1.0, 1.5, 2.0], "1", "exponent n of (6.10)", low=0.0, high=2.0),
+        Parameter("n", [0.0, 1.0, 1.5, 2.0], "1", "exponent n of (6.10)", low=0.0, high=5.0),
         Parameter("rtol", {"start": 1e-3, "stop": 1e-12, "num": 10, "spacing": "log"}, "1",
                   "relative tolerance of the integrator", low=1e-13, high=1e-2),
+        Parameter("integrator", None, "", "scipy.integrate.solve_ivp method(s) compared "
+                  "(unset: the model's own; a list adds an integrator dimension)", kind="str",
+                  choices=_METHODS, optional=True),
+        Parameter("allow_slow_radau", False, "", "run the Radau points the model warns would "
+                  "take more than 5000 steps (seconds each) instead of skipping them",
+                  kind="bool"),
         Parameter("phi_m", 0.6, "1", "maximum solid fraction", low=0.0, high=1.0,
                   low_inclusive=False),
         Parameter("closeness", 1e-9, "1", "how close to phi_m the solid fractions reach "
@@ -514,7 +605,8 @@ class ViscosityWorkPrecision(Study):
         Parameter("repeats", 3, "1", "timing repeats (the best is kept)", kind="int",
                   low=1, high=100),
     )
-    sweepable = frozenset({"n", "rtol"})
+    sweepable = frozenset({"n", "rtol", "integrator"})
+    dataset_names = ("reference_model", "skip_reason")
     outputs = (Output("max_relative_error", "1", "maximum relative error of ln eta_r",
                       "against the closed form, over all solid fractions"), _WALL)
     default_outputs = ("max_relative_error",)
@@ -527,44 +619,81 @@ class ViscosityWorkPrecision(Study):
         :mod:`solderpaste.io.stream`)."""
         import numpy as np
 
+        from solderpaste.core.registry import get_registry
         from solderpaste.io.stream import open_grid
 
+        reg = get_registry()
         choice = scene.models["viscosity"][0]
         if choice.name != "sudduth" or choice.sweeps:
             raise SceneError("viscosity-work-precision integrates with the 'sudduth' model "
                              "(no swept parameters); name it or leave [models] out.")
-        params = {k: v for k, v in choice.params.items() if k not in ("n", "rtol")}
+        params = {k: v for k, v in choice.params.items() if k not in ("n", "rtol", "method")}
+        if scene.parameters["integrator"] is None:
+            own = {p.name: p.default for p in reg.load_class("viscosity", "sudduth").parameters}
+            methods = (choice.params.get("method", own["method"]),)
+        elif "method" in choice.params:
+            raise SceneError(
+                f"viscosity-work-precision: the sudduth model's table names method = "
+                f"{choice.params['method']!r} and [parameters] integrator = "
+                f"{list(scene.values('integrator'))!r}; give the methods in [parameters] only "
+                "(a list compares them), or leave that out to use the model's own.")
+        else:
+            methods = scene.values("integrator")
+        by_method = scene.is_sweep("integrator")
         ns, rtols = scene.values("n"), scene.values("rtol")
-        for n in ns:
-            _closed_form_for(n, 2.5)
+        refs = [_closed_form_for(n, 2.5)[0] for n in ns]
+        # A (method, rtol) the model refuses (RK45 and LSODA below 1e-12) is NaN, not a failed
+        # scene: asked here, where building the model costs nothing.
+        reasons = np.full((len(methods), len(ns), len(rtols)), "", dtype=object)
+        for a, method in enumerate(methods):
+            for j, rtol in enumerate(rtols):
+                try:
+                    reg.load("viscosity", "sudduth", **{**params, "method": method,
+                                                        "rtol": rtol})
+                except ParameterError as exc:
+                    reasons[a, :, j] = f"refused: {exc}"
         phi_m = scene.parameters["phi_m"]
         closeness = scene.parameters["closeness"]
         ratio = 1.0 - np.geomspace(1.0, closeness, scene.parameters["num_phi"])
         phi = phi_m * ratio[ratio > 0]
-        tasks = [(params, n, r, phi, phi_m, scene.parameters["repeats"]) for n in ns for r in rtols]
-        shape = (len(ns), len(rtols))
-        grid = open_grid(sink, len(tasks))
+        where = [(a, i, j) for a in range(len(methods)) for i in range(len(ns))
+                 for j in range(len(rtols)) if not reasons[a, i, j]]
+        tasks = [(params, methods[a], ns[i], rtols[j], phi, phi_m, scene.parameters["repeats"],
+                  scene.parameters["allow_slow_radau"]) for a, i, j in where]
+        dims = ("integrator", "n", "rtol") if by_method else ("n", "rtol")
+        shape = (len(methods), len(ns), len(rtols))[3 - len(dims):]
+        grid = open_grid(sink, reasons.size)
         o_err, o_wall = self.output("max_relative_error"), self.output("wall_time")
-        grid.add("max_relative_error", ("n", "rtol"), shape,
+        grid.add("max_relative_error", dims, shape,
                  {"units": "1", "long_name": o_err.long_name, "description": o_err.description})
-        grid.add("wall_time", ("n", "rtol"), shape,
+        grid.add("wall_time", dims, shape,
                  {"units": "s", "long_name": o_wall.long_name, "description": "best of repeats"})
-        refs: list[str] = [""] * len(ns)
 
         def consume(first: int, chunk: list[Any]) -> None:
             for k, res in enumerate(chunk, start=first):
-                i, j = divmod(k, len(rtols))
-                grid.write("max_relative_error", (i, j), res["max_relative_error"])
-                grid.write("wall_time", (i, j), res["wall_time"])
-                if j == 0:
-                    refs[i] = res["reference"]
+                key = where[k] if by_method else where[k][1:]
+                grid.write("max_relative_error", key, res["max_relative_error"])
+                grid.write("wall_time", key, res["wall_time"])
+                if res["skipped"]:
+                    reasons[where[k]] = res["skipped"]
 
-        map_points(_work_precision_point, tasks, executor=executor, seed=scene.seed,
-                   progress=progress, description="work-precision", consumer=consume)
-        coords = {"n": ("n", np.asarray(ns, float), {"units": "1",
+        if tasks:
+            map_points(_work_precision_point, tasks, executor=executor, seed=scene.seed,
+                       progress=progress, description="work-precision", consumer=consume)
+        skipped = int(np.count_nonzero(reasons != ""))
+        data_vars = {}
+        if skipped:
+            table = (reasons if by_method else reasons[0]).astype(str)
+            data_vars["skip_reason"] = (dims, table, {
+                "long_name": "why this point was not computed (empty: it was)"})
+        method_attrs = {"long_name": "scipy.integrate.solve_ivp method of the integration"}
+        coords = {"integrator": ("integrator", list(methods), method_attrs) if by_method
+                  else ((), methods[0], method_attrs),
+                  "n": ("n", np.asarray(ns, float), {"units": "1",
                                                      "long_name": "exponent n of (6.10)"}),
                   "rtol": ("rtol", np.asarray(rtols, float),
                            {"units": "1", "long_name": "relative tolerance of the integrator"}),
                   "reference_model": ("n", refs, {"long_name": "closed form compared against"})}
-        return grid.finish(coords=coords, attrs={"phi_m": phi_m, "closeness": closeness,
-                                                 "num_phi": int(phi.size)})
+        return grid.finish(coords=coords, data_vars=data_vars,
+                           attrs={"phi_m": phi_m, "closeness": closeness,
+                                  "num_phi": int(phi.size), "skipped_points": skipped})
