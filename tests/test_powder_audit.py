@@ -280,6 +280,9 @@ def test_a_long_label_cannot_crush_the_axes(label):
             texts = [t.get_text() for t in legend.get_texts()]
             assert all(len(line) <= 60 for t in texts for line in t.split("\n"))
             if plot is plot_size_cumulative:  # the two curves still told apart
-                assert texts[0].endswith("(number)") and texts[1].endswith("(volume)")
+                # (looked up by what they say: the quantiles have an entry of their own, and
+                # the fraction in the window, where there is one, follows the weighting)
+                assert sum("(number" in t for t in texts) == 1
+                assert sum("(volume" in t for t in texts) == 1
         finally:
             plt.close(fig)

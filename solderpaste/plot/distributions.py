@@ -71,6 +71,19 @@ def _shade_window(ds, ax, factor: float) -> None:
     ax.set_xlim(left, right)
 
 
+#: The longest line of a legend entry [characters]: a longer one crushes the axes.
+LEGEND_LINE = 60
+
+
+def _joined(label: str, suffix: str) -> str:
+    """``label + suffix``, the suffix on a line of its own where the label's last line would
+    grow beyond :data:`LEGEND_LINE` with it."""
+    last = label.split("\n")[-1]
+    if len(last) + len(suffix) <= LEGEND_LINE:
+        return label + suffix
+    return label + "\n" + suffix.strip()
+
+
 def _in_window(ds, i: int, weighting: str = "number") -> str:
     """`` in window 93.3 %`` from ``fraction_in_window``, or ``""``."""
     if "fraction_in_window" not in ds or _window(ds) is None:
@@ -130,9 +143,9 @@ def plot_size_density(ds):
         text = label
         if "goodness_of_fit_p_value" in ds:
             p = float(ds["goodness_of_fit_p_value"].isel(distribution=i))
-            text += f" (p = {p:.3g}{_in_window(ds, i)})"
-        else:
-            text += f" ({_in_window(ds, i)[2:]})" if _in_window(ds, i) else ""
+            text = _joined(text, f" (p = {p:.3g}{_in_window(ds, i)})")
+        elif _in_window(ds, i):
+            text = _joined(text, f" ({_in_window(ds, i)[2:]})")
         if "sample_density" in ds:
             width = (ds["bin_high"].values - ds["bin_low"].values) * factor
             ax.bar(ds["bin_low"].values * factor,
@@ -190,10 +203,13 @@ def plot_size_cumulative(ds):
             if "cumulative_probability" in ds:
                 cdf = ds["cumulative_probability"].isel(distribution=i).sel(weighting=weighting)
                 ax.plot(ds["radius"].values * factor, cdf.values, style, color=colour,
-                        label=f"{label} ({weighting}{_in_window(ds, i, weighting)})")
+                        label=_joined(label, f" ({weighting}{_in_window(ds, i, weighting)})"))
             if "quantile_radius" in ds:
                 q = ds["quantile_radius"].isel(distribution=i).sel(weighting=weighting)
                 levels = ", ".join(f"{v:g}" for v in ds["probability"].values)
+                if len(levels) > LEGEND_LINE - len("quantiles at "):
+                    values = ds["probability"].values
+                    levels = f"{values.size} levels, {values.min():g} ... {values.max():g}"
                 ax.plot(q.values * factor, ds["probability"].values, "o", ms=3, color=colour,
                         label=None if quantiles_named else f"quantiles at {levels}")
                 quantiles_named = True
