@@ -162,9 +162,6 @@ class SizeDistribution(Model):
             "_cdf(self, r)", "return P(R <= r) [1] as a float array of r's shape, for radii "
             "r [m] given as a float array with low <= r < high"))
 
-    def _missing_kernel(self, signature: str, what: str) -> str:
-        return (f"{self._kernel_owner()} does not implement {signature}, which every "
-                f"SizeDistribution must: {what}.")
 
     # -- kernels with safe defaults ----------------------------------------------------------
     def _sf(self, r):
@@ -859,11 +856,6 @@ class SizeDistribution(Model):
             "numbers everywhere in its support; this is a defect of the distribution: fix the "
             "kernel (or tell its authors).")
 
-    def _kernel_owner(self) -> str:
-        """The distribution and where its class comes from, for messages blaming a kernel."""
-        from solderpaste.core.viscosity import plugin_origin
-
-        return f"{self._owner()} ({plugin_origin(self)})"
 
 
 class WeightedView(SizeDistribution):

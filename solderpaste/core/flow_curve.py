@@ -60,12 +60,9 @@ class FlowCurve(Model):
     # -- kernels a curve implements ----------------------------------------------------------
     def _shear_stress(self, rate):
         """``tau`` [Pa] on a float array of shear rates ``0 < rate < inf`` [1/s]."""
-        from solderpaste.core.viscosity import plugin_origin
-
-        raise NotImplementedError(
-            f"{self._owner()} ({plugin_origin(self)}) does not implement "
-            "_shear_stress(self, rate), which every FlowCurve must: return the shear stress "
-            "tau [Pa] as a float array of rate's shape, for shear rates 0 < rate < inf [1/s].")
+        raise NotImplementedError(self._missing_kernel(
+            "_shear_stress(self, rate)", "return the shear stress tau [Pa] as a float array of "
+            "rate's shape, for shear rates 0 < rate < inf [1/s]"))
 
     def _viscosity(self, rate):
         """``eta = tau/rate`` [Pa s] on positive rates; override where a direct formula

@@ -47,6 +47,30 @@ def _check_shadowing(cls: type) -> None:
             f"({name!r},).")
 
 
+def plugin_origin(model: Any) -> str:
+    """Where the class of ``model`` (an instance or a class) comes from, for the messages
+    that blame a kernel: ``"class my_plugin.models.NanModel, from distribution 'my-plugin'
+    1.0"``.
+
+    The distribution is the one the process-wide registry lists for the class; where the
+    class is registered under no entry (made in a session, not loaded by name), only its
+    module and name are given.
+    """
+    cls = model if isinstance(model, type) else type(model)
+    label = f"class {cls.__module__}.{cls.__qualname__}"
+    try:
+        from solderpaste.core import registry
+
+        target = f"{cls.__module__}:{cls.__qualname__}"
+        for entry in registry.get_registry().entries(getattr(cls, "kind", "") or None):
+            if entry.target == target or registry._class_cache.get(entry) is cls:
+                return f"{label}, from distribution {entry.distribution!r} {entry.version}"
+    except Exception:  # an error message must not fail for want of a registry
+        pass
+    return label
+
+
+
 class Model:
     """A named, parametrised model: the common base of every plugin family.
 
@@ -98,6 +122,19 @@ class Model:
     @classmethod
     def _owner(cls) -> str:
         return f"{cls.kind or 'model'} {cls.name!r}" if cls.name else cls.__name__
+
+    def _kernel_owner(self) -> str:
+        """The model and where its class comes from, for the messages that blame a kernel."""
+        return f"{self._owner()} ({plugin_origin(self)})"
+
+    def _missing_kernel(self, signature: str, what: str) -> str:
+        """The message of a base kernel left unimplemented: which class, which method
+        (``signature``), and ``what`` it must do, naming the family's interface (the base
+        right below :class:`Model`)."""
+        mro = type(self).__mro__
+        interface = mro[mro.index(Model) - 1].__name__
+        return (f"{self._kernel_owner()} does not implement {signature}, which every "
+                f"{interface} must: {what}.")
 
     def __getattr__(self, item: str) -> Any:
         params = self.__dict__.get("_params")

@@ -145,15 +145,7 @@ class MotionLaw(Model):
             "_turning_points(self, t0, t1)", "return the sorted times [s] in [t0, t1] at which "
             "the velocity changes sign, as a 1-D float array (empty if there are none)"))
 
-    def _missing_kernel(self, signature: str, what: str) -> str:
-        return (f"{self._kernel_owner()} does not implement {signature}, which every "
-                f"MotionLaw must: {what}.")
 
-    def _kernel_owner(self) -> str:
-        """The law and where its class comes from, for messages blaming a kernel."""
-        from solderpaste.core.viscosity import plugin_origin
-
-        return f"{self._owner()} ({plugin_origin(self)})"
 
     # -- hooks with safe defaults ------------------------------------------------------------
     def _inverse(self, level, lo, hi):

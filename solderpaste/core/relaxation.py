@@ -475,20 +475,12 @@ class RelaxationAlgorithm(Model):
                recorder: HistoryRecorder) -> PackingState:
         """Relax ``state`` (a private copy, which may be changed in place); return the final
         state."""
-        raise NotImplementedError(
-            f"{self._kernel_owner()} does not implement _relax(self, state, rng, *, tolerance, "
-            "recorder), which every RelaxationAlgorithm must: move the particles of state (a "
-            "PackingState, changed in place or replaced) until the mean relative overlap is "
+        raise NotImplementedError(self._missing_kernel(
+            "_relax(self, state, rng, *, tolerance, recorder)", "move the particles of state "
+            "(a PackingState, changed in place or replaced) until the mean relative overlap is "
             "below tolerance, recording each sweep with recorder.record(...) and ending with "
             "recorder.finish(...), and return the final PackingState (the same particles and "
-            "boundary).")
-
-    def _kernel_owner(self) -> str:
-        """The algorithm and where its class comes from, for messages blaming ``_relax``."""
-        from solderpaste.core.viscosity import plugin_origin
-
-        return f"relaxation {self.name!r} ({plugin_origin(self)})" if self.name else \
-            f"relaxation algorithm {plugin_origin(self)}"
+            "boundary)"))
 
     def expected_sweeps(self, state: PackingState) -> int | None:
         """A rough number of sweeps, for the progress bar; ``None`` when unknown."""

@@ -197,23 +197,17 @@ class PairResistance(Model):
     # -- kernels a model implements ----------------------------------------------------------
     def _squeeze(self, xi, lam):
         """``X11A`` on float arrays inside the domain (same shape)."""
-        from solderpaste.core.viscosity import plugin_origin
-
-        raise NotImplementedError(
-            f"{self._owner()} ({plugin_origin(self)}) does not implement "
-            "_squeeze(self, xi, lam), which every PairResistance must: return the dimensionless "
-            "resistance X11A [1] as a float array of the broadcast shape, for gaps xi [1] and "
-            "size ratios lam [1] given as float arrays inside the model's domain.")
+        raise NotImplementedError(self._missing_kernel(
+            "_squeeze(self, xi, lam)", "return the dimensionless resistance X11A [1] as a float "
+            "array of the broadcast shape, for gaps xi [1] and size ratios lam [1] given as "
+            "float arrays inside the model's domain"))
 
     def _shear(self, xi, lam):
         """``Y11A`` on float arrays inside the domain (same shape)."""
-        from solderpaste.core.viscosity import plugin_origin
-
-        raise NotImplementedError(
-            f"{self._owner()} ({plugin_origin(self)}) does not implement "
-            "_shear(self, xi, lam), which every PairResistance must: return the dimensionless "
-            "resistance Y11A [1] as a float array of the broadcast shape, for gaps xi [1] and "
-            "size ratios lam [1] given as float arrays inside the model's domain.")
+        raise NotImplementedError(self._missing_kernel(
+            "_shear(self, xi, lam)", "return the dimensionless resistance Y11A [1] as a float "
+            "array of the broadcast shape, for gaps xi [1] and size ratios lam [1] given as "
+            "float arrays inside the model's domain"))
 
     # -- hooks with safe defaults ------------------------------------------------------------
     def _error(self, which: str, xi, lam):

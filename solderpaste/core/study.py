@@ -56,6 +56,15 @@ class Output:
     long_name: str
     description: str = ""
 
+    def attrs(self, **extra: Any) -> dict[str, Any]:
+        """The variable's netCDF attributes: ``units``, ``long_name``, ``description`` (where
+        there is one) and ``extra``."""
+        attrs: dict[str, Any] = {"units": self.units, "long_name": self.long_name}
+        if self.description:
+            attrs["description"] = self.description
+        attrs.update(extra)
+        return attrs
+
 
 class Study(ABC):
     """Base class of studies (registry kind ``study``)."""

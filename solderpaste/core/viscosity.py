@@ -19,7 +19,7 @@ from solderpaste.core.errors import ParameterError, PluginError
 from solderpaste.core.model import Model
 from solderpaste.core.parameters import broadcast_together, real_array
 
-__all__ = ["DomainError", "ViscosityModel", "log1m_ratio", "one_minus_ratio", "plugin_origin"]
+__all__ = ["DomainError", "ViscosityModel", "log1m_ratio", "one_minus_ratio"]
 
 _ERRORS = ("raise", "nan")
 
@@ -50,29 +50,6 @@ class DomainError(ParameterError):
 
     def __reduce__(self):  # pickled through process pools with both parts
         return type(self), (self.detail, self.advice)
-
-
-def plugin_origin(model: Any) -> str:
-    """Where the class of ``model`` (an instance or a class) comes from, for the messages
-    that blame a kernel: ``"class my_plugin.models.NanModel, from distribution 'my-plugin'
-    1.0"``.
-
-    The distribution is the one the process-wide registry lists for the class; where the
-    class is registered under no entry (made in a session, not loaded by name), only its
-    module and name are given.
-    """
-    cls = model if isinstance(model, type) else type(model)
-    label = f"class {cls.__module__}.{cls.__qualname__}"
-    try:
-        from solderpaste.core import registry
-
-        target = f"{cls.__module__}:{cls.__qualname__}"
-        for entry in registry.get_registry().entries(getattr(cls, "kind", "") or None):
-            if entry.target == target or registry._class_cache.get(entry) is cls:
-                return f"{label}, from distribution {entry.distribution!r} {entry.version}"
-    except Exception:  # an error message must not fail for want of a registry
-        pass
-    return label
 
 
 def _is_xarray(x: Any) -> bool:
@@ -129,11 +106,10 @@ class ViscosityModel(Model):
     # -- kernels a model implements ----------------------------------------------------------
     def _log_relative_viscosity(self, phi, phi_m):
         """``ln eta_r`` on float arrays inside the domain. ``phi_m`` is None if unused."""
-        raise NotImplementedError(
-            f"{self._owner()} ({plugin_origin(self)}) does not implement "
-            "_log_relative_viscosity(self, phi, phi_m), which every ViscosityModel must: "
-            "return ln eta_r [1] as a float array of phi's shape, for phi [1] and phi_m [1] "
-            "(None where the model does not use it) given as float arrays inside the domain.")
+        raise NotImplementedError(self._missing_kernel(
+            "_log_relative_viscosity(self, phi, phi_m)", "return ln eta_r [1] as a float array "
+            "of phi's shape, for phi [1] and phi_m [1] (None where the model does not use it) "
+            "given as float arrays inside the domain"))
 
     def _relative_viscosity(self, phi, phi_m):
         """``eta_r`` on float arrays inside the domain; default ``exp`` of the log kernel.
@@ -272,7 +248,7 @@ class ViscosityModel(Model):
         out = np.asarray(kernel(phi, pm), dtype=float)
         if out.shape != phi.shape:
             raise PluginError(
-                f"{what} of {self._owner()} ({plugin_origin(self)}): its kernel "
+                f"{what} of {self._kernel_owner()}: its kernel "
                 f"{self._kernel_name(kernel)} returned an array of shape {out.shape} for phi of "
                 f"shape {phi.shape}; a kernel must return one value per phi, in phi's shape. "
                 "This is a defect of the model: fix its kernel (or tell its authors).")
@@ -302,7 +278,7 @@ class ViscosityModel(Model):
         value = first(phi)
         with_pm = "" if pm is None else f", phi_m = {first(pm)!r}"
         return PluginError(
-            f"{what} of {self._owner()} ({plugin_origin(self)}): its kernel "
+            f"{what} of {self._kernel_owner()}: its kernel "
             f"{self._kernel_name(kernel)} returned NaN at phi = {value!r}{with_pm} "
             f"({int(undefined.sum())} of {undefined.size} values), inside the model's domain. "
             "A model may give NaN there only if it declares may_be_undefined = True (and says "

@@ -29,12 +29,7 @@ _RULE_NAMES = {"gauss-legendre": "product Gauss-Legendre", "quadpack": "QUADPACK
 _MIN_REPEAT_TIME = 1e-3
 
 
-def _attrs(out: Output, **extra: Any) -> dict[str, Any]:
-    attrs: dict[str, Any] = {"units": out.units, "long_name": out.long_name}
-    if out.description:
-        attrs["description"] = out.description
-    attrs.update(extra)
-    return attrs
+_attrs = Output.attrs  # units, long_name, description and extra attributes
 
 
 def _rule_outputs(rule: str) -> tuple[Output, ...]:

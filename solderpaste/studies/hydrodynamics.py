@@ -42,12 +42,7 @@ def _range_attrs() -> dict[str, Any]:
                   flag_meanings="beyond_declared_range within_declared_range")
 
 
-def _attrs(out: Output, **extra: Any) -> dict[str, Any]:
-    attrs: dict[str, Any] = {"units": out.units, "long_name": out.long_name}
-    if out.description:
-        attrs["description"] = out.description
-    attrs.update(extra)
-    return attrs
+_attrs = Output.attrs  # units, long_name, description and extra attributes
 
 
 def _quietly(func, *args, **kwargs):

@@ -43,12 +43,7 @@ _WALL = Output("wall_time", "s", "wall-clock time of the computation",
                "what the computation cost, for error against run time")
 
 
-def _attrs(out: Output, **extra: Any) -> dict[str, Any]:
-    attrs = {"units": out.units, "long_name": out.long_name}
-    if out.description:
-        attrs["description"] = out.description
-    attrs.update(extra)
-    return attrs
+_attrs = Output.attrs  # units, long_name, description and extra attributes
 
 
 def _vibration_params(law) -> tuple[float, float, float] | None:
