@@ -127,6 +127,10 @@ def test_an_interrupted_pool_is_stopped_at_once_not_after_its_running_tasks():
             processes = list(pool._processes.values())
             raise KeyboardInterrupt
     assert time.monotonic() - start < 15  # a plain shutdown would wait the task's 60 s
+    # A killed worker may take a moment to be reaped on a loaded machine (a CI run saw one
+    # still alive right after): give it what the command-line test above gives its workers.
+    for p in processes:
+        p.join(5)
     assert not [p for p in processes if p.is_alive()]
 
 
