@@ -115,6 +115,7 @@ def test_sigterm_with_workers_ends_the_pool_workers_and_exits_143(tmp_path):
         _kill_all(proc, workers)
 
 
+@needs_proc
 def test_an_interrupted_pool_is_stopped_at_once_not_after_its_running_tasks():
     from solderpaste.studies.sweep import open_executor
 
@@ -127,11 +128,14 @@ def test_an_interrupted_pool_is_stopped_at_once_not_after_its_running_tasks():
             processes = list(pool._processes.values())
             raise KeyboardInterrupt
     assert time.monotonic() - start < 15  # a plain shutdown would wait the task's 60 s
-    # A killed worker may take a moment to be reaped on a loaded machine (a CI run saw one
-    # still alive right after): give it what the command-line test above gives its workers.
-    for p in processes:
-        p.join(5)
-    assert not [p for p in processes if p.is_alive()]
+    # Asked of the system, not of Process.is_alive: the pool's own manager thread may reap a
+    # killed worker first, and then is_alive (its waitpid failing) says True for good (a CI
+    # run, and 3 of 5 runs here, failed so while the process was gone).
+    pids = [p.pid for p in processes]
+    deadline = time.monotonic() + 5
+    while any(_alive(pid) for pid in pids) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not [pid for pid in pids if _alive(pid)]
 
 
 def test_main_puts_the_previous_sigterm_handler_back():
