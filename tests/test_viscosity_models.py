@@ -12,7 +12,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from solderpaste.core.errors import ParameterError
-from solderpaste.core.viscosity import ViscosityModel
+from solderpaste.core.viscosity import ViscosityModel, ViscosityOverflowWarning
 from solderpaste.viscosity import closed_form as cf
 
 LOG_MAX = math.log(np.finfo(float).max)  # 709.78...: exp overflows above it
@@ -232,7 +232,8 @@ def test_modified_n_refuses_n_outside_one_two():
 def test_eta_overflows_exactly_where_its_log_exceeds_the_float_range(model):
     phi = 0.6 * (1.0 - np.logspace(-1, -15.5, 4000))
     log = model.log_relative_viscosity(phi, 0.6)
-    eta = model.relative_viscosity(phi, 0.6)
+    with pytest.warns(ViscosityOverflowWarning, match="use log_relative_viscosity"):
+        eta = model.relative_viscosity(phi, 0.6)
     assert np.isfinite(log).all() and (log > LOG_MAX).any() and (log < LOG_MAX).any()
     # power-law kernels round their own way: allow a few ulps of ln eta_r at the threshold
     near = np.abs(log - LOG_MAX) <= 8 * EPS * LOG_MAX

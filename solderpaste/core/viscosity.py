@@ -7,7 +7,9 @@ and apply the error policy; a model implements only the small kernel
 the model's domain. A kernel's result of another shape than ``phi``'s, or NaN inside the
 domain from a model that does not declare :attr:`ViscosityModel.may_be_undefined`, is refused
 with a :class:`~solderpaste.core.errors.PluginError` naming the model, its distribution and the
-kernel.
+kernel. Where ``eta_r`` itself is beyond the largest float64 (``ln eta_r > 709.78``, close to
+the divergence or at extreme parameters), :meth:`ViscosityModel.relative_viscosity` returns
+``inf`` there and says so in one :class:`ViscosityOverflowWarning` per call.
 """
 
 from __future__ import annotations
@@ -19,7 +21,8 @@ from solderpaste.core.errors import ParameterError, PluginError
 from solderpaste.core.model import Model
 from solderpaste.core.parameters import broadcast_together, real_array
 
-__all__ = ["DomainError", "ViscosityModel", "log1m_ratio", "one_minus_ratio"]
+__all__ = ["DomainError", "ViscosityModel", "ViscosityOverflowWarning", "log1m_ratio",
+           "one_minus_ratio"]
 
 _ERRORS = ("raise", "nan")
 
@@ -50,6 +53,30 @@ class DomainError(ParameterError):
 
     def __reduce__(self):  # pickled through process pools with both parts
         return type(self), (self.detail, self.advice)
+
+
+class ViscosityOverflowWarning(RuntimeWarning):
+    """``eta_r`` is beyond the largest float64 (about 1.8e308, ``ln eta_r > 709.78``) at some
+    of the points a :meth:`ViscosityModel.relative_viscosity` call was asked for: they are
+    ``inf``, the true value rounded to the floats. Given once per call, naming the model, how
+    many points overflowed and the largest ``ln eta_r`` among them (with its ``phi``);
+    :meth:`ViscosityModel.log_relative_viscosity` gives ``ln eta_r`` there, finite. numpy's
+    own overflow warnings of the kernel are not given in addition."""
+
+
+#: ln of the largest float64: exp of anything above it is inf.
+_LN_MAX = 709.782712893384
+
+
+def _caller_level() -> int:
+    """The ``stacklevel`` of the first frame outside this module and xarray (whose
+    ``apply_ufunc`` calls back into it): a warning names the line that asked for the
+    values."""
+    frame, level = sys._getframe(1), 1
+    while frame is not None and (frame.f_globals.get("__name__") == __name__
+                                 or frame.f_globals.get("__name__", "").startswith("xarray.")):
+        frame, level = frame.f_back, level + 1
+    return level
 
 
 def _is_xarray(x: Any) -> bool:
@@ -156,6 +183,9 @@ class ViscosityModel(Model):
         Returns
         -------
         float, numpy.ndarray or xarray.DataArray [1]
+            ``inf`` where ``eta_r`` is beyond the largest float64, with one
+            :class:`ViscosityOverflowWarning` for the call; :meth:`log_relative_viscosity`
+            gives ``ln eta_r`` there.
         """
         return self._apply(self._relative_viscosity, phi, phi_m, errors, "relative_viscosity")
 
@@ -231,35 +261,85 @@ class ViscosityModel(Model):
             out = np.full(np.broadcast(phi, valid).shape, np.nan)
             sub_pm = pm if pm is None or pm.ndim == 0 else pm[valid]
             if valid.any():
-                out[valid] = self._kernel_values(kernel, phi[valid], sub_pm, errors, what)
+                out[valid] = self._kernel_values(kernel, phi[valid], sub_pm, errors, what,
+                                                 total=out.size)
         return float(out) if scalar and out.ndim == 0 else out
 
-    def _kernel_values(self, kernel, phi, pm, errors, what):
+    def _kernel_values(self, kernel, phi, pm, errors, what, *, total=None):
         """``kernel(phi, pm)`` at ``phi`` inside the domain, as a float array.
 
         Refused with :class:`PluginError`: an array of another shape than ``phi``'s (it would
         be broadcast into wrong values, or fail in numpy), and NaN from a model that does not
         declare :attr:`may_be_undefined`, whatever ``errors`` says (that policy is about
         ``phi`` outside the domain). A model that declares it gives :class:`DomainError`
-        there under ``errors="raise"``, and NaN under ``errors="nan"``.
+        there under ``errors="raise"``, and NaN under ``errors="nan"``. ``inf`` from the
+        ``eta_r`` kernel (overflow) is kept, with one :class:`ViscosityOverflowWarning`
+        counting it among ``total`` values (those of the call; default ``phi.size``).
         """
         import numpy as np
 
-        out = np.asarray(kernel(phi, pm), dtype=float)
+        if what == "relative_viscosity":
+            # An overflow is reported once, below, by ViscosityOverflowWarning: numpy's
+            # "overflow encountered in ..." from inside the kernel would only repeat it.
+            with np.errstate(over="ignore"):
+                out = np.asarray(kernel(phi, pm), dtype=float)
+        else:
+            out = np.asarray(kernel(phi, pm), dtype=float)
         if out.shape != phi.shape:
             raise PluginError(
                 f"{what} of {self._kernel_owner()}: its kernel "
                 f"{self._kernel_name(kernel)} returned an array of shape {out.shape} for phi of "
                 f"shape {phi.shape}; a kernel must return one value per phi, in phi's shape. "
                 "This is a defect of the model: fix its kernel (or tell its authors).")
-        # max propagates NaN: one reduction, with no mask, unless there is a NaN to place.
-        if out.size and np.isnan(out.max()):
+        # max propagates NaN and else finds +inf: one reduction, with no mask, on the normal
+        # path; the masks are built only where there is a NaN to place or an inf to report.
+        top = out.max() if out.size else 0.0
+        if np.isnan(top):
             undefined = np.isnan(out)
             if not self.may_be_undefined:
                 raise self._kernel_nan_error(kernel, phi, pm, undefined, what)
             if errors == "raise":
                 raise self._undefined_error(phi, undefined, what)
+            top = np.max(out, initial=0.0, where=~undefined)
+        if top == np.inf and what == "relative_viscosity":
+            self._warn_overflow(phi, pm, out, what, out.size if total is None else total)
         return out
+
+    def _warn_overflow(self, phi, pm, out, what, total):
+        """One :class:`ViscosityOverflowWarning`: how many of ``out`` are ``+inf``, and the
+        largest ``ln eta_r`` among them from the log kernel (at those points only)."""
+        import warnings
+
+        import numpy as np
+
+        over = np.isposinf(out)
+        count = int(over.sum())
+        at_phi = np.broadcast_to(phi, over.shape)[over]
+        at_pm = None if pm is None else np.broadcast_to(pm, over.shape)[over]
+        with np.errstate(all="ignore"):
+            log_eta = np.asarray(self._log_relative_viscosity(
+                at_phi, None if pm is None else (at_pm if np.ndim(pm) else pm)), dtype=float)
+        finite = (np.isfinite(log_eta) if log_eta.shape == at_phi.shape
+                  else np.zeros(at_phi.shape, dtype=bool))
+        where = "" if total == 1 else f" at {count} of {total} values"
+        if finite.any():
+            i = np.flatnonzero(finite)[np.argmax(log_eta[finite])]
+            with_pm = "" if at_pm is None else f", phi_m = {float(at_pm[i])!r}"
+            largest = (f"; {'the largest, ' if count > 1 else ''}"
+                       f"ln eta_r = {log_eta[i]:.6g} (eta_r = "
+                       f"10^{log_eta[i] / np.log(10.0):.6g}) at phi = {float(at_phi[i])!r}"
+                       f"{with_pm}, is finite in log form: use log_relative_viscosity there")
+            if not finite.all():
+                largest += (f" ({int((~finite).sum())} of them are inf in log form too, "
+                            "from the model's log kernel)")
+        else:
+            first = f"phi = {float(at_phi[0])!r}"
+            largest = (f" (from {first}); the model's log kernel gives no finite ln eta_r "
+                       "there either")
+        warnings.warn(
+            f"{what} of {self._owner()}: eta_r is beyond the largest float64 (1.8e308, "
+            f"ln eta_r > {_LN_MAX:.2f}) and is inf{where}{largest}.",
+            ViscosityOverflowWarning, stacklevel=_caller_level())
 
     def _kernel_name(self, kernel) -> str:
         name = getattr(kernel, "__name__", repr(kernel))

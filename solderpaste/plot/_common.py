@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 __all__ = ["axis_label", "label_points", "label_sparse_log", "log_floor", "not_computed",
-           "place_legend", "plain_log_ticks"]
+           "not_shown", "place_legend", "plain_log_ticks"]
 
 
 def axis_label(var, units: str | None = None) -> str:
@@ -16,6 +16,22 @@ def not_computed(ax, *names: str) -> None:
     ax.text(0.5, 0.5, "not computed: add " + ", ".join(repr(n) for n in names)
             + "\nto [outputs] variables", ha="center", va="center", transform=ax.transAxes)
     ax.set_axis_off()
+
+
+def not_shown(ax, count: int, what: str = "points", why: str = "undefined (NaN) or <= 0",
+              details=(), *, corner: str = "lower left") -> None:
+    """Say on ``ax`` how many of its ``what`` are not drawn, and ``why`` (a log axis has no
+    place for values <= 0): ``"3 points undefined (NaN) or <= 0: not shown"``, followed by
+    the per-curve ``details`` in brackets. Nothing where ``count`` is 0. ``corner`` is
+    ``"lower left"`` or ``"lower right"``, the one the figure's curves leave free."""
+    if not count:
+        return
+    text = f"{count} {what} {why}: not shown"
+    if details:
+        text += " (" + "; ".join(details) + ")"
+    right = corner == "lower right"
+    ax.text(0.99 if right else 0.01, 0.01, text, transform=ax.transAxes, fontsize=6,
+            va="bottom", ha="right" if right else "left", color="0.3", wrap=True)
 
 
 def plain_log_ticks(axis, decades: float = 2.0) -> None:

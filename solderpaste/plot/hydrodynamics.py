@@ -3,7 +3,8 @@ accuracy of the lubrication asymptotes). Each takes the study's Dataset only."""
 
 from __future__ import annotations
 
-from solderpaste.plot._common import axis_label as _label, not_computed as _missing
+from solderpaste.plot._common import (axis_label as _label, not_computed as _missing,
+                                      not_shown as _not_shown_note)
 
 __all__ = ["plot_force_balance", "plot_force_ratio", "plot_lubrication_accuracy",
            "plot_pair_forces", "plot_resistance_work_precision", "plot_three_particle",
@@ -46,12 +47,6 @@ def _split_plot(ax, x, y, inside, style, **kw):
     kw = {k: v for k, v in kw.items() if k not in ("label", "alpha")}
     ax.plot(x, np.where(outside, y, np.nan), ":", alpha=0.6, **kw)
     return True
-
-
-def _not_shown_note(ax, count, what="points"):
-    if count:
-        ax.text(0.01, 0.01, f"{count} {what} undefined (NaN) or <= 0: not shown",
-                transform=ax.transAxes, fontsize=6, va="bottom", ha="left", color="0.3")
 
 
 def _finish(fig, ax, ds, legend_size=7):

@@ -3,6 +3,7 @@ Table 6.1), drawn from Datasets alone."""
 
 from __future__ import annotations
 
+from solderpaste.plot._common import not_shown as _not_shown
 from solderpaste.plot.packing import _figure, _finish, _label, _missing
 
 __all__ = ["THESIS_NEIGHBOURS", "plot_design_map", "plot_design_sizes",
@@ -77,13 +78,18 @@ def plot_neighbours(ds):
     """Mean neighbour number and mean gap against the spread of the radii (Figures 5.23,
     5.24), mean and spread over seeds, one line per neighbour threshold; the thesis' values
     (:data:`THESIS_NEIGHBOURS`) as markers where the Dataset has its threshold, 0.3 mean
-    radii, and its solid fraction, 0.5."""
+    radii, and its solid fraction, 0.5.
+
+    Without ``radius_relative_std`` the figure is refused on the axis, naming the variables
+    missing and where to ask for them, as the packing-sweep figures refuse where no parameter
+    is swept: the study's powders are a list, not a swept parameter, so there is no other
+    axis to draw them against."""
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
     need = ("mean_neighbour_number", "mean_gap", "radius_relative_std")
     if not all(v in ds for v in need):
-        _missing(axes[0], *need)
+        _missing(axes[0], *(v for v in need if v not in ds))
         axes[1].set_axis_off()
         return _finish_figure(fig, ds, "neighbours")
     x = ds["radius_relative_std"].mean("seed").values
@@ -146,7 +152,8 @@ def plot_rdf(ds):
 
 def plot_powder_viscosity(ds):
     """Relative viscosity against solid fraction per powder, one panel per model, with the
-    band of the packing noise (Figures 6.8, 6.9)."""
+    band of the packing noise (Figures 6.8, 6.9). Relative viscosities <= 0 have no place on
+    the log axis: a note on the panel counts them, per powder."""
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -157,14 +164,22 @@ def plot_powder_viscosity(ds):
     models = ds["model"].values
     fig, axes = plt.subplots(1, len(models), figsize=(5.5 * len(models), 4.5), squeeze=False)
     for ax, m in zip(axes[0], models):
+        hidden, details = 0, []
         for lab in ds["distribution"].values:
             eta = ds["relative_viscosity"].sel(model=m, distribution=lab).values
             line, = ax.semilogy(ds["phi"], eta, label=lab)
+            non_positive = ~np.isnan(eta) & ~(eta > 0)
+            if non_positive.any():
+                hidden += int(non_positive.sum())
+                details.append(f"{lab}: {int(non_positive.sum())} from phi = "
+                               f"{ds['phi'].values[non_positive].min():g}")
             if "relative_viscosity_error" in ds:
                 e = ds["relative_viscosity_error"].sel(model=m, distribution=lab).values
-                ok = np.isfinite(e) & np.isfinite(eta)
+                ok = np.isfinite(e) & np.isfinite(eta) & (eta > 0)  # no band round a hidden point
                 ax.fill_between(ds["phi"].values[ok], (eta - e)[ok].clip(1e-300), (eta + e)[ok],
                                 color=line.get_color(), alpha=0.25)
+        _not_shown(ax, hidden, "relative viscosities", "<= 0 (no place on a log axis)",
+                   details, corner="lower right")
         ax.set_title(str(m), fontsize=9)
         ax.set_xlabel(_label(ds["phi"]))
         ax.set_ylabel(_label(ds["relative_viscosity"]))

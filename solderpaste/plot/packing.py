@@ -253,27 +253,29 @@ def _nanstats(y):
 
 
 def _series(ds, var):
-    """(label, x = relative std, mean over seeds, std over seeds) per powder and n_particles."""
+    """(label, x, mean over seeds, std over seeds) per powder and n_particles; ``x`` is the
+    relative std of the radii, or without ``radius_relative_std`` the one swept parameter
+    itself (e.g. ``std``). Only for Datasets with one of them (:func:`_plot_sweep` refuses
+    the others on the axis), so no ``x`` is ever a placeholder."""
     import numpy as np
 
     out = []
     other = [d for d in var.dims if d not in ("distribution", "seed", "n_particles")]
+    has_spread = "radius_relative_std" in ds
     for dist in ds["distribution"].values:
         for n in ds["n_particles"].values:
             sub = var.sel(distribution=dist, n_particles=n)
             spread = ds["radius_relative_std"].sel(distribution=dist, n_particles=n) \
-                if "radius_relative_std" in ds else None
+                if has_spread else None
             if other:
                 stacked = sub.stack(point=other).transpose("point", "seed")
                 if spread is not None:
                     x = spread.stack(point=other).transpose("point", "seed").mean("seed").values
-                elif len(other) == 1:  # the swept parameter itself (e.g. std)
+                else:  # the swept parameter itself (e.g. std), labelled so on the axis
                     x = np.asarray(ds[other[0]].values, dtype=float)
-                else:
-                    x = np.arange(stacked.sizes["point"], dtype=float)
                 y = stacked.values
             else:
-                x = np.array([float(spread.mean()) if spread is not None else 0.0])
+                x = np.array([float(spread.mean())])
                 y = sub.values[None, :]
             label = str(dist) + (f", N={int(n)}" if ds.sizes["n_particles"] > 1 else "")
             mean, std = _nanstats(y)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from solderpaste.plot._common import axis_label as _label
+from solderpaste.plot._common import axis_label as _label, not_shown as _not_shown
 
 import itertools
 
@@ -85,7 +85,9 @@ def plot_viscosity_curves(ds):
 
     Where a curve climbs above :data:`VISCOSITY_AXIS_TOP` the axis is cut there, the curve is
     marked by a triangle where it leaves the axis and its legend entry gives its largest value
-    ("mooney -> 3e38 at phi = 0.59 (off the axis)")."""
+    ("mooney -> 3e38 at phi = 0.59 (off the axis)"). Relative viscosities <= 0 (a plugin's
+    or an archive's; no physical suspension has them) have no place on the log axis: a note
+    counts them, per curve from the smallest phi where they occur."""
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -101,6 +103,7 @@ def plot_viscosity_curves(ds):
            and positive.max() / positive.min() > 20)
     top = VISCOSITY_AXIS_TOP if log and positive.max() > VISCOSITY_AXIS_TOP else None
     phi = ds["phi"].values
+    hidden, details = 0, []
     for (model, combo), (colour, style) in zip(lines, _line_styles(len(lines))):
         sub = var.sel(model=model)
         at = dict(zip(other, combo))
@@ -115,11 +118,18 @@ def plot_viscosity_curves(ds):
             k = int(np.nanargmax(np.where(np.isfinite(line), line, -np.inf)))
             label += f" -> {_short(line[k])} at phi = {phi[k]:g} (off the axis)"
         ax.plot(phi, line, color=colour, linestyle=style, label=label)
+        non_positive = ~np.isnan(line) & ~(line > 0)
+        if log and non_positive.any():
+            hidden += int(non_positive.sum())
+            details.append(f"{label}: {int(non_positive.sum())} from phi = "
+                           f"{phi[non_positive].min():g}")
         if clipped:  # a triangle where the curve leaves the axis (a collection, not a line)
             ax.scatter([phi[int(np.argmax(above))]], [top], marker="^", color=colour, s=36,
                        clip_on=False, zorder=3)
     if log:
         ax.set_yscale("log")
+        _not_shown(ax, hidden, "relative viscosities", "<= 0 (no place on a log axis)",
+                   details, corner="lower right")
     if top is not None:  # the bottom too: autoscaling over 1e38 would leave decades empty
         ax.set_ylim(positive.min() / 1.5, top)
     ax.set_xlabel(_label(ds["phi"]))
@@ -185,7 +195,8 @@ def _ratio_bars(ax, ds, powder_dim: str, phi_dim: str) -> None:
     """Bars of ``viscosity_ratio`` grouped by (model, solid fraction), one colour per pair of
     powders, with error bars from ``viscosity_ratio_error`` where the Dataset has it and the
     thesis' Table 6.1 values as markers where the powders, models and fractions are its own;
-    a logarithmic axis where the ratios span more than a factor of five."""
+    a logarithmic axis where the ratios span more than a factor of five, with a note counting
+    the ratios <= 0 it cannot show (of relative viscosities <= 0)."""
     import numpy as np
     from matplotlib.ticker import LogLocator, NullFormatter, StrMethodFormatter
 
@@ -218,6 +229,9 @@ def _ratio_bars(ax, ds, powder_dim: str, phi_dim: str) -> None:
     values = values[np.isfinite(values) & (values > 0)]
     if values.size and values.max() / values.min() > 5:
         ax.set_yscale("log")
+        heights_all = np.array(heights_all, dtype=float)
+        _not_shown(ax, int((~np.isnan(heights_all) & ~(heights_all > 0)).sum()), "ratios",
+                   "<= 0 (no place on a log axis)")
         ax.yaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
         ax.yaxis.set_major_formatter(StrMethodFormatter("{x:g}"))
         ax.yaxis.set_minor_formatter(NullFormatter())

@@ -38,10 +38,11 @@ import numpy as np
 from solderpaste.core.errors import ParameterError
 
 __all__ = [
-    "READING_PRECISION", "PowerLawFit", "Reading", "angular_frequency", "complex_modulus",
-    "complex_viscosity_modulus", "dynamic_viscosity", "loss_tangent", "out_of_phase_viscosity",
-    "oscillatory_response", "phase_shift", "power_law_fit", "strain_amplitude",
-    "stress_response", "thesis_4_1_4", "thesis_4_1_4_readings",
+    "READING_PRECISION", "PowerLawFit", "Reading", "StrainAmplitudeOverflowWarning",
+    "angular_frequency", "complex_modulus", "complex_viscosity_modulus", "dynamic_viscosity",
+    "loss_tangent", "out_of_phase_viscosity", "oscillatory_response", "phase_shift",
+    "power_law_fit", "strain_amplitude", "stress_response", "thesis_4_1_4",
+    "thesis_4_1_4_readings",
 ]
 
 #: The relative precision [1] to which this project takes the values the thesis reads off its
@@ -174,8 +175,34 @@ def loss_tangent(storage_modulus, loss_modulus):
         return _out(g2 / g1)
 
 
+class StrainAmplitudeOverflowWarning(RuntimeWarning):
+    """``gamma_0 = tau_0/|G*|`` is beyond the largest float64 (about 1.8e308) at some of the
+    points a :func:`strain_amplitude` call was asked for, with ``tau_0`` and ``|G*| > 0``
+    finite: those values are ``inf``, the true ratio rounded to the floats. Given once per
+    call, naming how many values overflowed and the largest ``log10 gamma_0`` among them."""
+
+
 def strain_amplitude(stress_amplitude, storage_modulus, loss_modulus):
     """Strain amplitude ``gamma_0 = tau_0/|G*|`` [1] of a stress-controlled test (4.1.4).
+
+    ``tau_0`` and the two moduli are each split into a mantissa and a power of two first, so
+    neither ``|G*|`` (``hypot`` of moduli near 1.8e308) nor the division overflows or
+    underflows on the way: the result is the ratio rounded once or twice, and ``inf`` only
+    where ``gamma_0`` itself is beyond the largest float64 (an extreme stress over a tiny
+    ``|G*|``), with one :class:`StrainAmplitudeOverflowWarning` for the call. ``|G*| = 0``
+    gives ``inf`` (``tau_0 > 0``: no stiffness to hold the stress; no warning, the value is
+    exact) or NaN (``tau_0 = 0``).
+
+    Parameters
+    ----------
+    stress_amplitude : float or array_like [Pa]
+        The controlled stress amplitude ``tau_0 >= 0``.
+    storage_modulus, loss_modulus : float or array_like [Pa]
+        ``G' >= 0`` and ``G'' >= 0``; broadcast against ``stress_amplitude``.
+
+    Returns
+    -------
+    float or numpy.ndarray [1]
 
     Examples
     --------
@@ -183,9 +210,42 @@ def strain_amplitude(stress_amplitude, storage_modulus, loss_modulus):
     0.00746
     """
     tau = _array(stress_amplitude, "stress_amplitude [Pa]", positive=False)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return _out(tau / np.hypot(_modulus(storage_modulus, "storage_modulus"),
-                                   _modulus(loss_modulus, "loss_modulus")))
+    g1 = _modulus(storage_modulus, "storage_modulus")
+    g2 = _modulus(loss_modulus, "loss_modulus")
+    # |G*| = hypot(G', G'') = 2^e hypot(G'/2^e, G''/2^e) with the larger modulus scaled into
+    # [1/2, 1), and tau_0 = m 2^k: the quotient m/h is of order one, and ldexp rounds only
+    # where the result itself leaves the normal floats.
+    _, e = np.frexp(np.maximum(g1, g2))
+    h = np.hypot(np.ldexp(g1, -e), np.ldexp(g2, -e))
+    m, k = np.frexp(tau)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        quotient = m / h
+        out = np.ldexp(quotient, k - e)
+    over = np.isposinf(out) & (h > 0.0)
+    if over.any():
+        _warn_strain_overflow(over, np.broadcast_to(quotient, over.shape),
+                              np.broadcast_to(k - e, over.shape),
+                              np.broadcast_to(tau, over.shape))
+    return _out(out)
+
+
+def _warn_strain_overflow(over, quotient, exponent, tau):
+    """One :class:`StrainAmplitudeOverflowWarning` for the ``over`` points of a call, with the
+    largest ``log10 gamma_0 = log10(m/h) + (k - e) log10(2)`` among them (exact to rounding,
+    from the split of :func:`strain_amplitude`)."""
+    import warnings
+
+    log10 = np.log10(quotient[over]) + exponent[over] * math.log10(2.0)
+    i = int(np.argmax(log10))
+    count, total = int(over.sum()), over.size
+    where = "" if total == 1 else f" at {count} of {total} values"
+    largest = "" if count == 1 else "the largest, "
+    warnings.warn(
+        f"strain_amplitude: gamma_0 = tau_0/|G*| is beyond the largest float64 (1.8e308) and is "
+        f"inf{where}; {largest}log10 gamma_0 = {log10[i]:.6g} at stress_amplitude = "
+        f"{float(tau[over][i])!r} Pa. tau_0 and |G*| (complex_modulus) are finite there: take "
+        "their ratio in logarithms, log10(tau_0) - log10(|G*|), where it is needed.",
+        StrainAmplitudeOverflowWarning, stacklevel=3)
 
 
 def stress_response(time, strain_amplitude, frequency, storage_modulus, loss_modulus):
