@@ -91,7 +91,7 @@ class SudduthModel(CrowdingFactorMixin, ViscosityModel):
     mpmath, at :math:`n` = 0, 0.5, 1, 1.5, 2, 3, 5, ``rtol`` = 1e-2, 1e-3, ..., 1e-13, and
     :math:`s` up to 30 (:math:`\phi/\phi_m` up to :math:`1 - 10^{-13}`; 230 points, and
     9 000 points for the worst case between steps), the largest error is 0.37 ``rtol`` with
-    DOP853 (0.19 for ``rtol <= 1e-3``), 0.62 with RK45 (0.37 at 1e-3, 0.2 for
+    DOP853 (about 0.2 for ``rtol <= 1e-3``), 0.62 with RK45 (0.37 at 1e-3, 0.2 for
     ``rtol <= 1e-7``), 0.32 with LSODA and 0.27 with Radau. The tolerance handed to
     :func:`~scipy.integrate.solve_ivp` is tighter than ``rtol`` where the solver's own
     control falls short, because its error estimate is local and the values at the
