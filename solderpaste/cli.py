@@ -425,6 +425,12 @@ def _rerun(args) -> int:
         raise ArchiveError(f"group {args.group!r} of {args.archive} records no scene "
                            "(solderpaste_scene attribute); it cannot be re-run.")
     scene = json.loads(text)
+    # An archive written before the seeding was recorded had positional streams (point i,
+    # child i of the seed): it is re-run so, and compared as it was stored, without the
+    # setting its scene and attributes could not have had.
+    recorded_seeding = "solderpaste_seeding" in info.attrs
+    if not recorded_seeding and "seeding" not in scene:
+        scene["seeding"] = "positional"
     stored_plugins = _plugin_origins(info.attrs)
     if stored_plugins is not None:
         _check_plugins_installed(stored_plugins, args.archive, args.group)
@@ -440,6 +446,12 @@ def _rerun(args) -> int:
     for ds in (a, b):
         ds.attrs.pop("solderpaste_version", None)
         ds.attrs.pop("source", None)
+    if not recorded_seeding:
+        b.attrs.pop("solderpaste_seeding", None)
+        ran = json.loads(b.attrs.get("solderpaste_scene", "null"))
+        if isinstance(ran, dict) and ran.pop("seeding", None) == "positional" \
+                and ran == json.loads(text):
+            b.attrs["solderpaste_scene"] = text
     # Which distribution provided each model is compared; its version is not (as the core's
     # own version is not): a new release may compute the same numbers, which the comparison
     # of the values decides. Version changes are said beside the verdict.

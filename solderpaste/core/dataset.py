@@ -2,7 +2,8 @@
 
 Every study's Dataset carries ``units`` and ``long_name`` on every variable and coordinate,
 and global attributes ``Conventions``, ``title``, ``history``, ``source``, the study's name, its
-full parameters (JSON), the plugins used with their versions, and the seed. Attribute values are
+full parameters (JSON), the plugins used with their versions, the seed and the seeding
+(``solderpaste_seeding``: how the seed became each point's stream). Attribute values are
 restricted to what netCDF stores (strings, numbers, numeric arrays), so a Dataset round-trips
 through an archive unchanged.
 """
@@ -45,9 +46,18 @@ def to_json(value: Any) -> str:
 
 
 def provenance_attrs(*, study: str, title: str, scene: Mapping[str, Any], seed: int,
-                     plugins: Iterable[Any]) -> dict[str, Any]:
-    """The global attributes of a study's Dataset."""
+                     plugins: Iterable[Any], seeding: str | None = None) -> dict[str, Any]:
+    """The global attributes of a study's Dataset.
+
+    ``seeding`` (``"keyed"`` or ``"positional"``, :mod:`solderpaste.core.random`) is recorded
+    as ``solderpaste_seeding``; by default the scene's own (its ``seeding`` key, else the
+    default for new scenes, ``"keyed"``).
+    """
     from solderpaste import __version__
+    from solderpaste.core.random import DEFAULT_SEEDING
+
+    if seeding is None:
+        seeding = scene.get("seeding", DEFAULT_SEEDING)
 
     used = {f"{e.kind}/{e.name}": {"distribution": e.distribution, "version": e.version}
             for e in plugins}
@@ -62,6 +72,7 @@ def provenance_attrs(*, study: str, title: str, scene: Mapping[str, Any], seed: 
         PROVENANCE_PREFIX + "scene": to_json(dict(scene)),
         PROVENANCE_PREFIX + "plugins": to_json(used),
         PROVENANCE_PREFIX + "seed": int(seed),
+        PROVENANCE_PREFIX + "seeding": str(seeding),
         PROVENANCE_PREFIX + "version": __version__,
     }
 

@@ -40,6 +40,10 @@ class StudyInfo:
     dims: dict[str, int]
     variables: tuple[str, ...]
     attrs: dict[str, Any]
+    #: How the seed became each point's stream (``solderpaste_seeding``): ``"keyed"`` or
+    #: ``"positional"``, which is what a study recorded before seeding was (its attribute
+    #: absent); None for a group that records no seed.
+    seeding: str | None = None
 
 
 def _netcdf4():
@@ -83,12 +87,14 @@ def list_studies(path: str | os.PathLike) -> list[StudyInfo]:
         for name, grp in nc.groups.items():
             attrs = {k: grp.getncattr(k) for k in grp.ncattrs()}
             seed = attrs.get("solderpaste_seed")
+            seeding = attrs.get("solderpaste_seeding", None if seed is None else "positional")
             out.append(StudyInfo(
                 group=name, study=str(attrs.get("solderpaste_study", "?")),
                 title=str(attrs.get("title", "")), history=str(attrs.get("history", "")),
                 seed=None if seed is None else int(seed),
                 dims={d: len(v) for d, v in grp.dimensions.items() if not d.startswith("string")},
-                variables=tuple(grp.variables), attrs=attrs))
+                variables=tuple(grp.variables), attrs=attrs,
+                seeding=None if seeding is None else str(seeding)))
         return out
     except (OSError, RuntimeError) as exc:
         raise ArchiveError(f"{str(path)!r} could not be read: {exc}") from exc

@@ -287,8 +287,11 @@ class SizeDistributionStudy(Study):
         tasks = [(name, params, radius, quantiles, p["n_samples"], window,
                   p["stencil_thickness"], p["morris_quantile"], wanted)
                  for _, name, params in entries]
+        # each powder's sample from its own stream, keyed by its label (the coordinate)
         results = map_points(_describe, tasks, executor=executor, seed=scene.seed,
-                             progress=progress, description="size distributions")
+                             progress=progress, description="size distributions",
+                             keys=[(("distribution", label),) for label in labels],
+                             seeding=scene.seeding)
 
         data_vars: dict[str, Any] = {}
 
@@ -1017,9 +1020,14 @@ def _ks_distance(dist, sample) -> float:
 
 
 def _work_precision_point(name: str, params: dict[str, Any], orders, probabilities, sizes,
-                          repeats: int, replicates: int, dps: int, wanted: tuple[str, ...], *,
-                          seed=None) -> dict[str, Any]:
-    """One distribution: its moments, quantiles and samples against the mpmath reference."""
+                          repeats: int, replicates: int, dps: int, wanted: tuple[str, ...],
+                          keyed: bool = False, *, seed=None) -> dict[str, Any]:
+    """One distribution: its moments, quantiles and samples against the mpmath reference.
+
+    The samples of size ``n`` draw from a stream of ``seed``'s own: with ``keyed``, keyed by
+    ``n`` (so another size in the list leaves this one's samples as they were), else the
+    ``j``-th of ``seed.spawn(len(sizes))`` (the positional seeding); replicate ``i`` from
+    that stream's ``i``-th child."""
     import math
 
     import numpy as np
@@ -1073,7 +1081,15 @@ def _work_precision_point(name: str, params: dict[str, Any], orders, probabiliti
             std_ref = mp.sqrt(max(ref.moment(2) - mean_ref ** 2, 0))
         model.sample(16, generator(np.random.SeedSequence(0)))  # untimed: first use
         ks, dev, wall = (np.full(len(sizes), np.nan) for _ in range(3))
-        streams = seed.spawn(len(sizes)) if seed is not None else [None] * len(sizes)
+        if seed is None:
+            streams = [None] * len(sizes)
+        elif keyed:
+            from solderpaste.core.random import key_words
+
+            streams = [np.random.SeedSequence(seed.entropy, spawn_key=(
+                *seed.spawn_key, *key_words((("sample_size", int(n)),)))) for n in sizes]
+        else:
+            streams = seed.spawn(len(sizes))
         for j, n in enumerate(sizes):
             best, d_sq, z_sq = math.inf, [], []
             children = (streams[j].spawn(replicates) if streams[j] is not None
@@ -1175,9 +1191,12 @@ class DistributionWorkPrecision(Study):
             _reference(model, p["reference_digits"])
         wanted = tuple(o.name for o in self.outputs if scene.wants(o.name))
         tasks = [(n, pp, orders, probabilities, sizes, p["repeats"], p["replicates"],
-                  p["reference_digits"], wanted) for _, n, pp in entries]
+                  p["reference_digits"], wanted, scene.seeding == "keyed")
+                 for _, n, pp in entries]
         results = map_points(_work_precision_point, tasks, executor=executor, seed=scene.seed,
-                             progress=progress, description="distribution work-precision")
+                             progress=progress, description="distribution work-precision",
+                             keys=[(("distribution", label),) for label in labels],
+                             seeding=scene.seeding)
         D, W = ("distribution",), ("weighting",)
         dims = {"moment_relative_error": D + W + ("order",),
                 "moment_wall_time": D + W + ("order",),

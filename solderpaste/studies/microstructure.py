@@ -30,6 +30,7 @@ from typing import Any
 
 from solderpaste.core.errors import SceneError
 from solderpaste.core.parameters import Parameter
+from solderpaste.core.random import DEFAULT_SEEDING
 from solderpaste.core.study import ModelSlot, Output, Study
 from solderpaste.studies.packing import (_BOUNDARY, _MAX_SWEEPS, _RHO0, _SEEDS, _SHAPE, _TOL,
                                          AXES, _attrs_of, _model_attrs, _settings,
@@ -73,21 +74,38 @@ def packing_point(dist, relax, n_particles: int, settings: dict[str, Any], *, se
     return out
 
 
+def _powder_key(dist) -> str:
+    """A powder as a key value: what it is (registry name and parameters, exactly), not its
+    label, so that equal powders under two labels are one packing, as de-duplicated."""
+    return _key(dist)
+
+
 def _unique_map(func, tasks: list[tuple], *, executor, seed: int, progress: bool,
-                description: str, needed=None) -> list[Any]:
+                description: str, needed=None, keys=None,
+                seeding: str = DEFAULT_SEEDING) -> list[Any]:
     """``map_points`` over the distinct tasks only; results in the order of ``tasks``.
 
     ``needed`` (a flag per task): each distinct task is given, as its last argument, whether
     any of its tasks is needed, so that ``func`` skips the others; they stay points of the
-    map, so that every task keeps its seed (point ``i``'s) whichever are needed."""
+    map, so that every task keeps its seed (its key's, or positionally point ``i``'s)
+    whichever are needed. ``keys`` (one per task, ``seeding="keyed"``): a task's stream; tasks
+    are one point only where their keys are equal too, and two distinct tasks with one key
+    are refused (:func:`~solderpaste.studies.sweep.map_points`)."""
+    from solderpaste.core.random import canonical_key
+
+    keyed = keys is not None and seeding != "positional"
     index: dict[str, int] = {}
     unique: list[tuple] = []
+    unique_keys: list[Any] = []
     where = []
-    for t in tasks:
+    for i, t in enumerate(tasks):
         k = _key(*t)
+        if keyed:
+            k += "|" + canonical_key(keys[i])
         if k not in index:
             index[k] = len(unique)
             unique.append(t)
+            unique_keys.append(keys[i] if keyed else None)
         where.append(index[k])
     if needed is not None:
         flags = [False] * len(unique)
@@ -95,7 +113,8 @@ def _unique_map(func, tasks: list[tuple], *, executor, seed: int, progress: bool
             flags[w] = flags[w] or bool(n)
         unique = [(*t, n) for t, n in zip(unique, flags)]
     results = map_points(func, unique, executor=executor, seed=seed, progress=progress,
-                         description=description)
+                         description=description, keys=unique_keys if keyed else None,
+                         seeding=seeding)
     return [results[i] for i in where]
 
 
@@ -362,7 +381,8 @@ def _read_archive(path: str, group: str | None):
 #: (where the archive has them): its own attribute -> ours.
 _ARCHIVE_ATTRS = {"distribution_models": "packing_distribution_models",
                   "relaxation_models": "packing_relaxation_models",
-                  "solderpaste_seed": "packing_seed", "tolerance": "packing_tolerance",
+                  "solderpaste_seed": "packing_seed", "solderpaste_seeding": "packing_seeding",
+                  "tolerance": "packing_tolerance",
                   "n_particles": "packing_n_particles"}
 
 
@@ -547,20 +567,30 @@ class MicrostructureStudy(Study):
             n_seeds = 1
             tasks = [(None, relax, state.n_particles, settings,
                       {**options, "state": state, "converged": conv}, True)]
+            keys = [(("distribution", _powder_key(None)), ("seed", 0))]
         else:
             if "distribution" not in scene.models:
                 raise SceneError("microstructure: name [models] distribution or "
                                  "packing_archive.")
             powders = _powders(scene)
             check_packing_size([p["n_particles"]])
-            tasks = [(dist, relax, p["n_particles"], settings, options, pi == 0 and k == 0)
+            keys = [(("distribution", _powder_key(dist)), ("seed", k))
+                    for _, dist in powders for k in range(n_seeds)]
+            if scene.seeding == "positional":
+                kept = [pi == 0 and k == 0 for pi in range(len(powders))
+                        for k in range(n_seeds)]
+            else:  # the first powder's equals share its stream, so its packing: kept alike
+                kept = [key == keys[0] for key in keys]
+            tasks = [(dist, relax, p["n_particles"], settings, options,
+                      kept[pi * n_seeds + k])
                      for pi, (_, dist) in enumerate(powders) for k in range(n_seeds)]
         # Each task carries its seed index: only equal (powder, seed index) tasks are one
         # point; without it every seed but the first would repeat one packing.
         indexed = [(t, i % n_seeds) for i, t in enumerate(tasks)]
         start = time.perf_counter()
         results = _unique_map(_indexed_microstructure, indexed, executor=executor,
-                              seed=scene.seed, progress=progress, description="microstructures")
+                              seed=scene.seed, progress=progress, description="microstructures",
+                              keys=keys, seeding=scene.seeding)
         labels = [lab for lab, _ in powders]
         shape = (len(powders), n_seeds)
         grid = lambda key: np.array([r[key] for r in results], dtype=float).reshape(
@@ -678,9 +708,11 @@ def _pack_powders(scene, powders, relax, settings, n_particles, n_seeds, *, exec
     # the task carries its seed index: equal (powder, seed index) tasks are one packing
     indexed = [(t, i % n_seeds) for i, t in enumerate(tasks)]
     flags = None if needed is None else np.repeat(np.asarray(needed, bool), n_seeds)
+    keys = [(("distribution", _powder_key(dist)), ("seed", k))
+            for _, dist in every for k in range(n_seeds)]
     results = _unique_map(_indexed_density, [(t, k) for t, k in indexed], executor=executor,
                           seed=scene.seed, progress=progress, description="packings",
-                          needed=flags)
+                          needed=flags, keys=keys, seeding=scene.seeding)
     shape = (len(every), n_seeds)
     skipped = {"packing_density": math.nan, "converged": 0.0, "wall_time": math.nan,
                "radius_relative_std": math.nan, "verdict": None}

@@ -513,8 +513,10 @@ class PackingStudy(Study):
         check_packing_size([n])
         wanted = scene.outputs
         # One point: its own relaxation shows the progress bar (map_points' bar needs two).
+        # (its one point's key is empty: the packing's stream depends on the seed alone)
         (res,) = map_points(pack_point, [(dist, relax, n, settings, wanted, progress)],
-                            executor=executor, seed=scene.seed, progress=False)
+                            executor=executor, seed=scene.seed, progress=False, keys=[()],
+                            seeding=scene.seeding, description="packing")
         verdicts = [convergence_verdict(res)]
         warn_unconverged(self.name, verdicts)
         warn_undefined(self.name, [res["undefined"]])
@@ -704,18 +706,24 @@ class PackingSweep(Study):
         check_packing_size(n_values)
         n_seeds = scene.parameters["seeds"]
         wanted = scene.outputs
-        tasks, where = [], []
+        tasks, where, keys = [], [], []
         for ci, choice in enumerate(choices):
             for point in choice.points():
                 index = tuple(sweep_dims[d][0].index(point[d]) if d in choice.sweeps
                               else sweep_dims[d][0].index(places[ci][d]) if d in places[ci]
                               else slice(None) for d in sweep_dims)
+                # a packing's stream: its powder (label), the values it sweeps, N and seed
+                # index; the same when other powders, values or seeds join the grid
+                own = (("distribution", choice.label()),
+                       *((d, point[d]) for d in choice.sweeps))
                 for ni, n in enumerate(n_values):
                     for k in range(n_seeds):
                         tasks.append(((choice.name, point), relax, n, settings, wanted))
                         where.append((ci, *index, ni, k))
+                        keys.append((*own, ("n_particles", n), ("seed", k)))
         results = map_points(pack_point, tasks, executor=executor, seed=scene.seed,
-                             progress=progress, description="packings")
+                             progress=progress, description="packings", keys=keys,
+                             seeding=scene.seeding)
         verdicts = [convergence_verdict(res) for res in results]
         warn_unconverged(self.name, verdicts)
         warn_undefined(self.name, [res["undefined"] for res in results])
@@ -1010,8 +1018,11 @@ class PackingConvergence(Study):
         wanted = ("contact_number",) if need_contacts else ()
         tasks = [(dist, relax, n, tolerances, settings, wanted)
                  for n in n_values for _ in range(n_seeds)]
+        # (the tolerances share their point's stream: the same packing, stopped differently)
+        keys = [(("n_particles", n), ("seed", k)) for n in n_values for k in range(n_seeds)]
         results = map_points(convergence_point, tasks, executor=executor, seed=scene.seed,
-                             progress=progress, description="convergence")
+                             progress=progress, description="convergence", keys=keys,
+                             seeding=scene.seeding)
         packings = [row for rows in results for row in rows]
         warn_unconverged(self.name, [row["verdict"] for row in packings])
         warn_undefined(self.name, [row["undefined"] for row in packings])

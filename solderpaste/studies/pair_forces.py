@@ -478,8 +478,11 @@ class PairForcesStudy(Study):
         tasks = [((c.name, dict(c.params)), relax, resistance, p["n_particles"], settings,
                   k == keep and any(scene.wants(v) for v in _PER_PAIR), wanted)
                  for c in choices for k in range(n_seeds)]
+        keys = [(("distribution", c.label()), ("seed", k)) for c in choices
+                for k in range(n_seeds)]
         results = map_points(paste_point, tasks, executor=executor, seed=scene.seed,
-                             progress=progress, description="pastes")
+                             progress=progress, description="pastes", keys=keys,
+                             seeding=scene.seeding)
         from solderpaste.studies.packing import warn_starts, warn_unconverged
 
         # (its Dataset has no 'converged': the pastes were dispersed from these packings)

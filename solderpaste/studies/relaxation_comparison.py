@@ -159,8 +159,12 @@ class RelaxationComparison(Study):
         want_z = scene.wants("contact_number")
         tasks = [((d.name, dict(d.params)), algorithms, p["n_particles"], tolerances, settings,
                   want_z) for d in dists for _ in range(n_seeds)]
+        # (every algorithm and tolerance of a point restarts from its stream: same packing)
+        keys = [(("distribution", d.label()), ("seed", k)) for d in dists
+                for k in range(n_seeds)]
         results = map_points(comparison_point, tasks, executor=executor, seed=scene.seed,
-                             progress=progress, description="packings")
+                             progress=progress, description="packings", keys=keys,
+                             seeding=scene.seeding)
         from solderpaste.studies.packing import warn_starts, warn_undefined
 
         packings = [row for per_point in results for per_tol in per_point for row in per_tol]

@@ -5,6 +5,7 @@ outputs.
 
     study = "viscosity-curves"
     seed = 0
+    seeding = "keyed"
     title = "Figure 6.2: comparison of viscosity models"
 
     [models]
@@ -24,7 +25,8 @@ so its values must differ (after conversion to SI units). Everything is validate
 work starts; an unknown study, model, parameter or output is refused with the valid ones
 listed and a did-you-mean suggestion, a sweep that repeats a value with the value named, a
 swept model parameter whose name the study's Dataset uses already (an output, a dimension)
-with the name and what holds it.
+with the name and what holds it. ``seeding`` (``"keyed"``, the default, or ``"positional"``)
+says how ``seed`` becomes each sweep point's random stream (:mod:`solderpaste.core.random`).
 """
 
 from __future__ import annotations
@@ -39,10 +41,11 @@ from typing import Any
 
 from solderpaste.core.errors import ParameterError, SceneError, did_you_mean, one_of
 from solderpaste.core.parameters import Parameter
+from solderpaste.core.random import DEFAULT_SEEDING, SEEDINGS
 
 __all__ = ["ModelChoice", "Scene", "Sweep", "load_scene", "MAX_SWEEP_POINTS"]
 
-TOP_LEVEL_KEYS = ("study", "seed", "title", "models", "parameters", "outputs")
+TOP_LEVEL_KEYS = ("study", "seed", "seeding", "title", "models", "parameters", "outputs")
 OUTPUT_KEYS = ("variables", "plots")
 #: Refuse scenes whose sweeps would have more points than this, before any work starts.
 MAX_SWEEP_POINTS = 10**6
@@ -111,6 +114,9 @@ class Scene:
     outputs: tuple[str, ...]
     plots: tuple[str, ...]
     source: dict[str, Any]  # the scene as given (normalised to plain data): provenance
+    #: How the seed becomes per-point streams: "keyed" (from each point's coordinates) or
+    #: "positional" (point i gets child i; archives written before seeding was recorded).
+    seeding: str = DEFAULT_SEEDING
 
     def parameter(self, name: str) -> Any:
         return self.parameters[name]
@@ -180,6 +186,7 @@ def load_scene(source: Any) -> Scene:
         raise SceneError(f"{where}: {exc}") from exc
 
     seed = _check_seed(raw.get("seed", 0), where)
+    seeding = _check_seeding(raw.get("seeding", DEFAULT_SEEDING), where)
     title = raw.get("title")
     if title is not None and not isinstance(title, str):
         raise SceneError(f"{where}: title = {title!r} must be a string.")
@@ -202,7 +209,7 @@ def load_scene(source: Any) -> Scene:
                          f"than the {MAX_SWEEP_POINTS:.0e} allowed in one scene; split the "
                          "scene or use coarser grids.")
     return Scene(study=study_name, seed=seed, title=title, models=models, parameters=parameters,
-                 outputs=outputs, plots=plots, source=_plain(raw))
+                 outputs=outputs, plots=plots, source=_plain(raw), seeding=seeding)
 
 
 #: Seeds are stored as an unsigned 64-bit netCDF attribute: 0 <= seed < 2**64.
@@ -218,6 +225,18 @@ def _check_seed(seed: Any, where: str) -> int:
                          "stores as an unsigned 64-bit attribute. Give e.g. seed = 0, or "
                          "reduce a larger seed modulo 2**64.")
     return int(seed)
+
+
+def _check_seeding(seeding: Any, where: str) -> str:
+    """The scene's ``seeding``, or a SceneError naming the value and the two allowed."""
+    if not isinstance(seeding, str) or seeding not in SEEDINGS:
+        raise SceneError(f"{where}: seeding = {seeding!r} is not allowed; it must be 'keyed' "
+                         "(the default: each sweep point's random stream is made from its "
+                         "coordinates, so it stays when the grid grows) or 'positional' "
+                         "(point i of the grid gets child i of the seed, as in archives "
+                         "written before seeding was recorded). Give seeding = \"keyed\" or "
+                         "leave it out.")
+    return seeding
 
 
 def _plain(value: Any) -> Any:

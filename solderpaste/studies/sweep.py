@@ -1,8 +1,12 @@
 """Sweeps on any :class:`concurrent.futures.Executor`.
 
-Each sweep point is one task ``func(*args, seed=SeedSequence)``; point ``i`` always gets the
-``i``-th child of the scene's seed, and results are put back in grid order, so a sweep gives the
-same Dataset in-process, on a process pool or on a dask.distributed cluster.
+Each sweep point is one task ``func(*args, seed=SeedSequence)``. With ``keys`` (a key per point:
+its coordinates on the study's swept dimensions) and ``seeding="keyed"``, the default, a
+point's seed is :func:`~solderpaste.core.random.key_seed` of the scene's seed and its key, so a
+point keeps its stream when the grid grows; without keys, or with ``seeding="positional"``,
+point ``i`` gets the ``i``-th child of the scene's seed (as archives written before seeding was
+recorded). Results are put back in grid order, so a sweep gives the same Dataset in-process,
+on a process pool or on a dask.distributed cluster.
 """
 
 from __future__ import annotations
@@ -15,6 +19,7 @@ from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from typing import Any
 
 from solderpaste.core.errors import ParameterError, SolderpasteError
+from solderpaste.core.random import DEFAULT_SEEDING, SEEDINGS, canonical_key, key_seed
 
 __all__ = ["PointFailure", "SerialExecutor", "iter_points", "map_points", "open_executor"]
 
@@ -58,8 +63,17 @@ STREAM_WINDOW = 32
 def map_points(func: Callable[..., Any], points: Sequence[tuple[Any, ...]], *,
                executor: Executor | None, seed: int, progress: bool = False,
                description: str = "sweep", failures: str = "raise",
-               consumer: Callable[[int, list[Any]], None] | None = None) -> list[Any] | None:
-    """Run ``func(*point, seed=child_seed)`` for every point; return results in point order.
+               consumer: Callable[[int, list[Any]], None] | None = None,
+               keys: Sequence[Sequence[tuple[str, Any]]] | None = None,
+               seeding: str = DEFAULT_SEEDING) -> list[Any] | None:
+    """Run ``func(*point, seed=point_seed)`` for every point; return results in point order.
+
+    A point's seed: with ``keys`` (one per point, each a sequence of ``(dimension name,
+    value)`` pairs, distinct; see :func:`~solderpaste.core.random.canonical_key`) and
+    ``seeding="keyed"``, :func:`~solderpaste.core.random.key_seed` of ``seed`` and the point's
+    key; without ``keys``, or with ``seeding="positional"``, the point's positional child of
+    ``seed`` (:func:`~solderpaste.core.random.point_seeds`). ``description`` names the sweep in
+    the errors a wrong ``keys`` gets.
 
     With ``failures="record"`` a point whose task raises a :class:`SolderpasteError` is
     returned as a :class:`PointFailure` and the others still run (a sweep of 10^4 points is
@@ -75,12 +89,13 @@ def map_points(func: Callable[..., Any], points: Sequence[tuple[Any, ...]], *,
     if consumer is not None:
         for first, chunk in iter_points(func, points, executor=executor, seed=seed,
                                         progress=progress, description=description,
-                                        failures=failures):
+                                        failures=failures, keys=keys, seeding=seeding):
             consumer(first, chunk)
         return None
     results: list[Any] = [None] * len(points)
     for first, chunk in _deliver(func, points, executor=executor, seed=seed, progress=progress,
-                                 description=description, failures=failures, window=None):
+                                 description=description, failures=failures, window=None,
+                                 keys=keys, seeding=seeding):
         results[first:first + len(chunk)] = chunk
     return results
 
@@ -88,7 +103,9 @@ def map_points(func: Callable[..., Any], points: Sequence[tuple[Any, ...]], *,
 def iter_points(func: Callable[..., Any], points: Sequence[tuple[Any, ...]], *,
                 executor: Executor | None, seed: int, progress: bool = False,
                 description: str = "sweep", failures: str = "raise",
-                window: int | None = STREAM_WINDOW) -> Iterator[tuple[int, list[Any]]]:
+                window: int | None = STREAM_WINDOW,
+                keys: Sequence[Sequence[tuple[str, Any]]] | None = None,
+                seeding: str = DEFAULT_SEEDING) -> Iterator[tuple[int, list[Any]]]:
     """Yield ``(first, results)``: consecutive runs of :func:`map_points`' results, in order.
 
     The same tasks, seeds and chunks as :func:`map_points` (so the same values on any
@@ -99,12 +116,13 @@ def iter_points(func: Callable[..., Any], points: Sequence[tuple[Any, ...]], *,
     """
     if window is not None and window < 1:
         raise ParameterError(f"window = {window!r} must be an integer >= 1.")
+    seeds = _point_seeds(func, points, seed, keys, seeding, description)  # checked before any work
     block = max(1, -(-len(points) // MAX_TASKS))
     pending: list[Any] = []
     start = 0
     for first, chunk in _deliver(func, points, executor=executor, seed=seed,
                                  progress=progress, description=description,
-                                 failures=failures, window=window):
+                                 failures=failures, window=window, seeds=seeds):
         if not pending:
             start = first
         pending.extend(chunk)
@@ -115,10 +133,14 @@ def iter_points(func: Callable[..., Any], points: Sequence[tuple[Any, ...]], *,
         yield start, pending
 
 
-def _deliver(func, points, *, executor, seed, progress, description, failures, window):
-    """Run the chunks; yield ``(first, results)`` per chunk in point order."""
+def _deliver(func, points, *, executor, seed, progress, description, failures, window,
+             keys=None, seeding=DEFAULT_SEEDING, seeds=None):
+    """Run the chunks; yield ``(first, results)`` per chunk in point order. ``seeds``: what
+    :func:`_point_seeds` made of ``keys`` and ``seeding`` already (the caller checked them)."""
     if failures not in ("raise", "record"):
         raise ParameterError(f"failures = {failures!r} must be 'raise' or 'record'.")
+    if seeds is None:
+        seeds = _point_seeds(func, points, seed, keys, seeding, description)
     executor = executor or SerialExecutor()
     n = len(points)
     # Cheap points are shipped in chunks (at most MAX_TASKS tasks), so a process pool or a
@@ -141,8 +163,7 @@ def _deliver(func, points, *, executor, seed, progress, description, failures, w
             # arrive early wait in memory, so the window bounds what a stream holds.
             while submitted < len(bounds) and submitted < delivered + window:
                 a, b = bounds[submitted]
-                future = executor.submit(_run_chunk, func, points[a:b],
-                                         _child_seeds(seed, a, b), a)
+                future = executor.submit(_run_chunk, func, points[a:b], seeds(a, b), a)
                 futures[future] = submitted
                 by_index[submitted] = future
                 submitted += 1
@@ -197,6 +218,34 @@ class _Bounds:
             raise IndexError(k)
         a = k * self.size
         return a, min(a + self.size, self.n)
+
+
+def _point_seeds(func, points, seed: int, keys, seeding: str, description: str):
+    """``seeds(a, b)``: the seed sequences of points ``a`` to ``b - 1``, made when asked (a
+    stream of 10^5 points does not hold 10^5 of them); ``keys`` checked first: one per point,
+    each distinct (two points with one key would share their stream)."""
+    # the errors name the sweep and the study's point function (so its module, the study)
+    where = (f"sweep {description!r} of "
+             f"{getattr(func, '__module__', '?')}.{getattr(func, '__qualname__', func)!s}")
+    if seeding not in SEEDINGS:
+        raise ParameterError(f"{where}: seeding = {seeding!r} is not allowed; it must "
+                             f"be one of {', '.join(map(repr, SEEDINGS))}.")
+    if keys is None or seeding == "positional":
+        return lambda a, b: _child_seeds(seed, a, b)
+    keys = list(keys)
+    if len(keys) != len(points):
+        raise ParameterError(f"{where}: {len(keys)} keys for {len(points)} points; a "
+                             "sweep gives each point its own key (a bug in the study, please "
+                             "report it).")
+    first: dict[str, int] = {}
+    for i, key in enumerate(keys):
+        j = first.setdefault(canonical_key(key), i)
+        if j != i:
+            raise ParameterError(f"{where}: points {j} and {i} have the same key "
+                                 f"{canonical_key(key)!r}, so they would share one random "
+                                 "stream; each point's key must name its coordinates (a bug "
+                                 "in the study, please report it).")
+    return lambda a, b: [key_seed(seed, key) for key in keys[a:b]]
 
 
 def _child_seeds(seed: int, a: int, b: int) -> list[Any]:
