@@ -88,17 +88,16 @@ def test_the_logarithm_told_is_the_true_one_against_mpmath():
 
 
 def test_a_log_kernel_that_overflows_too_is_said_so():
-    # Chong with C = 1e300: ln eta_r = 2 ln(1 + C phi/(phi_m - phi)) is finite, but the
-    # kernel forms C phi/(phi_m - phi) first, and it overflows at the 4 points nearest phi_m.
-    model = solderpaste.load("viscosity", "chong", coefficient=1e300)
+    # Mooney with [eta] = 1e300: ln eta_r = [eta] phi/(1 - phi/phi_m) is itself beyond the
+    # floats at the 4 points nearest phi_m, so the log kernel is inf there too (rightly).
+    model = solderpaste.load("viscosity", "mooney", intrinsic_viscosity=1e300)
     eta, seen = _one_warning(lambda: model.relative_viscosity(NEAR, PHI_M))
     assert np.isposinf(eta).all()
     assert [w.category for w in seen] == [ViscosityOverflowWarning]
     assert "(4 of them are inf in log form too" in str(seen[0].message)
-    series = solderpaste.load("viscosity", "power-series", coefficients=[1e308, 1e308])
-    eta, seen = _one_warning(lambda: series.relative_viscosity([0.5, 0.9, 1.0]))
+    eta, seen = _one_warning(lambda: model.relative_viscosity(NEAR[:4], PHI_M))
+    assert np.isposinf(eta).all()
     assert [w.category for w in seen] == [ViscosityOverflowWarning]
-    assert "at 2 of 3 values (from phi = 0.9)" in str(seen[0].message)
     assert "gives no finite ln eta_r there either" in str(seen[0].message)
 
 

@@ -23,13 +23,21 @@ THESIS_FIGURE_6_14 = {"gap_ratio": 0.15, "section": "6.2.2 B",
 _BEYOND = "beyond the declared range (dotted)"
 
 
-def _in_range(ds, at, shape):
-    """``within_declared_range`` at ``at`` as booleans (all True where the Dataset lacks it)."""
+def _in_range(ds, at, shape, direction=None):
+    """``within_declared_range`` at ``at`` as booleans (all True where the Dataset lacks it).
+
+    With ``direction`` ("parallel", "normal"), that direction's own flag
+    ``within_declared_range_<direction>``; a Dataset without it (an archive written before
+    the flag was per direction) falls back to the combined flag.
+    """
     import numpy as np
 
-    if "within_declared_range" not in ds:
+    name = f"within_declared_range_{direction}"
+    if direction is None or name not in ds:
+        name = "within_declared_range"
+    if name not in ds:
         return np.ones(shape, dtype=bool)
-    return np.asarray(ds["within_declared_range"].sel(at).values, dtype=bool).reshape(shape)
+    return np.asarray(ds[name].sel(at).values, dtype=bool).reshape(shape)
 
 
 def _split_plot(ax, x, y, inside, style, **kw):
@@ -311,10 +319,12 @@ def _plot_ratios_against_gap(ds):
 
 def plot_wall_resistance(ds):
     """Parallel (solid) and normal (dashed) resistance of a wall on a sphere against the gap
-    ratio (log-log), one colour per model. Parts outside a model's declared range
-    (``within_declared_range`` 0) are dotted and faded, and a (3.7) ratio computed there says
-    so; a curve equal to an earlier model's is drawn wide and faint beneath it and its legend
-    entry says which; a note counts the values <= 0 (not on a log axis)."""
+    ratio (log-log), one colour per model. Parts outside the declared range of that direction
+    (``within_declared_range_parallel`` or ``_normal`` 0; the combined
+    ``within_declared_range`` for archives without them) are dotted and faded, and a (3.7)
+    ratio computed beyond the parallel range says so; a curve equal to an earlier model's is
+    drawn wide and faint beneath it and its legend entry says which; a note counts the values
+    <= 0 (not on a log axis)."""
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -327,11 +337,11 @@ def plot_wall_resistance(ds):
     drawn, beyond, hidden = {}, False, []
     for m, model in enumerate(ds["model"].values):
         colour = colours[m % len(colours)]
-        inside = _in_range(ds, {"model": model}, eps.shape)
         for name, style, kind in (("parallel_resistance", "-", "parallel"),
                                   ("normal_resistance", "--", "normal")):
             if name not in ds:
                 continue
+            inside = _in_range(ds, {"model": model}, eps.shape, kind)
             values = np.asarray(ds[name].sel(model=model).values, dtype=float)
             label = f"{kind}, {model}"
             if kind == "parallel" and "squeegee_resistance_ratio" in ds:

@@ -34,11 +34,11 @@ _RANGE = Output("within_declared_range", "1", "inside the model's declared range
                 "0 where an asymptote was evaluated beyond it")
 
 
-def _range_attrs() -> dict[str, Any]:
+def _range_attrs(output: Output = _RANGE) -> dict[str, Any]:
     import numpy as np
 
     # CF: flag_values of the variable's own type (int8)
-    return _attrs(_RANGE, flag_values=np.array([0, 1], dtype=np.int8),
+    return _attrs(output, flag_values=np.array([0, 1], dtype=np.int8),
                   flag_meanings="beyond_declared_range within_declared_range")
 
 
@@ -496,10 +496,24 @@ def _wall_point(name: str, params: dict[str, Any], eps, layer: float, reference:
     wall_time = time.perf_counter() - start
     pair = _quietly(model.shear, np.array([layer, reference]), np.array([np.inf, np.inf]),
                     errors="nan")
-    inside = (model.in_declared_range(eps, lam, which="shear")
-              & model.in_declared_range(eps, lam, which="squeeze"))
+    inside_parallel = model.in_declared_range(eps, lam, which="shear")
+    inside_normal = model.in_declared_range(eps, lam, which="squeeze")
     return {"parallel": parallel, "normal": normal, "ratio": float(pair[0] / pair[1]),
-            "inside": inside.astype(np.int8), "wall_time": wall_time}
+            "inside": (inside_parallel & inside_normal).astype(np.int8),
+            "inside_parallel": inside_parallel.astype(np.int8),
+            "inside_normal": inside_normal.astype(np.int8), "wall_time": wall_time}
+
+
+_RANGE_PARALLEL = Output(
+    "within_declared_range_parallel", "1",
+    "inside the model's declared range for motion parallel to the wall",
+    "1 where the point is inside the domain of the model's parallel (shear) resistance and "
+    "below its declared max_gap, 0 where an asymptote was evaluated beyond it")
+_RANGE_NORMAL = Output(
+    "within_declared_range_normal", "1",
+    "inside the model's declared range for motion normal to the wall",
+    "1 where the point is inside the domain of the model's normal (squeeze) resistance and "
+    "below its declared max_gap, 0 where an asymptote was evaluated beyond it")
 
 
 class WallResistance(Study):
@@ -509,6 +523,9 @@ class WallResistance(Study):
     is that fraction of its radius (independent of the radii).
 
     Resistances are ``F/(6 pi eta a V)``; every model must accept ``lam = inf``.
+    ``within_declared_range_parallel`` and ``within_declared_range_normal`` flag each
+    direction's own range (a model may declare its parallel series for small gaps only and
+    its normal resistance for every gap); ``within_declared_range`` is their AND.
     """
 
     name = "wall-resistance"
@@ -538,10 +555,13 @@ class WallResistance(Study):
         Output("squeegee_resistance_ratio", "1", "resistance with the liquid-rich layer over "
                "without", "(3.7) with gaps layer_gap_ratio r_i over reference_gap_ratio r_i"),
         _RANGE,
+        _RANGE_PARALLEL,
+        _RANGE_NORMAL,
         _WALL,
     )
     default_outputs = ("parallel_resistance", "normal_resistance", "squeegee_resistance_ratio",
-                       "within_declared_range", "wall_time")
+                       "within_declared_range", "within_declared_range_parallel",
+                       "within_declared_range_normal", "wall_time")
     plots = {"wall-resistance": "solderpaste.plot.hydrodynamics:plot_wall_resistance"}
 
     def run(self, scene: Scene, *, executor, progress: bool = False):
@@ -572,9 +592,11 @@ class WallResistance(Study):
             data["squeegee_resistance_ratio"] = (
                 ("model",), np.array([r["ratio"] for r in results]),
                 _attrs(self.output("squeegee_resistance_ratio")))
-        if scene.wants("within_declared_range"):
-            data["within_declared_range"] = (
-                ("model", "gap_ratio"), np.stack([r["inside"] for r in results]), _range_attrs())
+        for output, key in ((_RANGE, "inside"), (_RANGE_PARALLEL, "inside_parallel"),
+                            (_RANGE_NORMAL, "inside_normal")):
+            if scene.wants(output.name):
+                data[output.name] = (("model", "gap_ratio"),
+                                     np.stack([r[key] for r in results]), _range_attrs(output))
         if scene.wants("wall_time"):
             data["wall_time"] = (("model",), np.array([r["wall_time"] for r in results]),
                                  _attrs(_WALL))

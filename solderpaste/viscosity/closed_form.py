@@ -19,6 +19,18 @@ Numerics common to the kernels
 * Models whose ``eta_r`` is an exponential (Arrhenius, Mooney, modified-n) use ``exp`` of the
   accurate logarithm, which overflows to ``inf`` only where ``ln eta_r`` exceeds
   ``ln(max float64) = 709.78``; ``log_relative_viscosity`` stays finite there.
+* At extreme parameters (1e300, 1e-300, the largest float) no log kernel forms a quantity
+  beyond the floats before taking its logarithm: where ``C u/(1 - u)`` (Chong),
+  ``R phi/(1 - u)`` (Storms), ``C_1 (3 pi/8) c B`` (Sengun) or a power series' partial sums
+  overflow, the logarithm is taken of the factors (``ln C + ln phi - ln(1 - u)``, or of the
+  series scaled by a power of two), and where a product underflows into the subnormals it is
+  taken scaled (:func:`_product`). The points mended are found from the floating-point
+  flags, free on the ordinary path, and chosen per point: ordinary inputs give the plain
+  formulas bit for bit.
+  Measured against mpmath over parameters 1e-300 to the largest float, ``phi_m`` from 1e-300
+  to 1 and ``phi`` from 0 to ``phi_m (1 - 1e-15)``: ``ln eta_r`` within 15 eps (modified-n,
+  n = 2 near ``phi_m``; the others 2 eps), ``inf`` only where it is beyond the floats, and no
+  numpy warning (``tests/test_log_kernels_extreme.py``).
 """
 
 from __future__ import annotations
@@ -119,6 +131,60 @@ def _crowding_limit(k: float) -> float:
     while _one_minus_product(k, math.nextafter(x, -math.inf)) <= 0.0:
         x = math.nextafter(x, -math.inf)
     return x
+
+
+#: The smallest normal float64: below it a result keeps fewer than 53 significant bits.
+_TINY = float(np.finfo(float).tiny)
+
+
+def _flagged(op, *args):
+    """``(op(*args), flagged)``: a numpy operation's value, and whether the floating-point
+    unit flagged it as overflowing (a result rounded to ``inf``) or underflowing (a result
+    rounded into the subnormals or to 0, losing significant bits).
+
+    numpy reads these flags after every operation anyway, so asking costs nothing on the
+    ordinary path; a flagged operation is evaluated a second time, without the flags, and
+    the kernel then mends the points where it matters. ``op`` must not work in place.
+    """
+    try:
+        with np.errstate(over="raise", under="raise"):
+            return op(*args), False
+    except FloatingPointError:
+        with np.errstate(over="ignore", under="ignore"):
+            return op(*args), True
+
+
+def _flagged_in_place(op, a, b) -> bool:
+    """``op(a, b, out=a)``, and whether it was flagged as :func:`_flagged` says; where it was,
+    ``a`` is left undefined and the caller starts again from scratch."""
+    try:
+        with np.errstate(over="raise", under="raise"):
+            op(a, b, out=a)
+    except FloatingPointError:
+        return True
+    return False
+
+
+def _product(*factors, divisor=None):
+    """The product of non-negative float arrays (over ``divisor``) with no intermediate
+    overflow or underflow.
+
+    The significands (``frexp``, in [1/2, 1)) are multiplied and the exponents added, so the
+    result is scaled once, exactly, by ``ldexp`` at the end: it is within a few roundings of
+    the true product wherever that is a normal float, and ``inf`` or 0 (or a subnormal)
+    only where the true product is beyond the floats.
+    """
+    mant, expo = 1.0, 0
+    for factor in factors:
+        m, e = np.frexp(factor)
+        mant = mant * m
+        expo = expo + e
+    if divisor is not None:
+        m, e = np.frexp(divisor)
+        mant = mant / m
+        expo = expo - e
+    with np.errstate(over="ignore", under="ignore"):
+        return np.ldexp(mant, expo)
 
 
 # -- dilute limits -------------------------------------------------------------------------------
@@ -288,9 +354,10 @@ class BallRichmondModel(CrowdingFactorMixin, ViscosityModel):
     def _log_relative_viscosity(self, phi, phi_m):
         eta = self._params["intrinsic_viscosity"]
         k = self._params["crowding_factor"]
-        if k is None:
-            return -(eta * phi_m) * log1m_ratio(phi, phi_m)
-        return -(eta / k) * _log1m_product(k, phi)
+        with np.errstate(over="ignore"):  # inf only where ln eta_r itself is beyond the floats
+            if k is None:
+                return -(eta * phi_m) * log1m_ratio(phi, phi_m)
+            return -(eta / k) * _log1m_product(k, phi)
 
     @_kernel
     def _relative_viscosity(self, phi, phi_m):
@@ -337,8 +404,15 @@ class MooneyModel(ViscosityModel):
 
     @_kernel
     def _log_relative_viscosity(self, phi, phi_m):
-        out = self._params["intrinsic_viscosity"] * phi
-        out /= one_minus_ratio(phi, phi_m)
+        eta = self._params["intrinsic_viscosity"]
+        out, flagged = _flagged(np.multiply, eta, phi)
+        # where [eta] phi lost bits in the subnormals ([eta] ~ 1e-300), it is taken scaled
+        lost = ((out < _TINY) & (phi > 0.0)) if flagged else None
+        w = one_minus_ratio(phi, phi_m)
+        with np.errstate(over="ignore"):  # inf only where ln eta_r itself is beyond the floats
+            out /= w
+        if lost is not None and lost.any():
+            out[lost] = _product(eta, phi[lost], divisor=w[lost])
         return out
 
     @_kernel
@@ -384,7 +458,8 @@ class KriegerDoughertyModel(ViscosityModel):
 
     @_kernel
     def _log_relative_viscosity(self, phi, phi_m):
-        return -(self._params["intrinsic_viscosity"] * phi_m) * log1m_ratio(phi, phi_m)
+        with np.errstate(over="ignore"):  # inf only where ln eta_r itself is beyond the floats
+            return -(self._params["intrinsic_viscosity"] * phi_m) * log1m_ratio(phi, phi_m)
 
     @_kernel
     def _relative_viscosity(self, phi, phi_m):
@@ -684,21 +759,45 @@ class SengunProbsteinModel(ViscosityModel):
         ``d(c B)/dc = c^3/(1 - c)^2``, from :func:`_cube_root_defect`. (The direct form,
         where ``beta`` comes from the exact ``1 - phi/phi_m``, is far less sensitive to
         ``c``.)
+
+        Where ``c B`` itself is below the normal floats (``phi/phi_m < 1e-231``: ``c^4``
+        underflows) but ``C_1`` is large enough for the increment to be a normal float
+        (``C_1 ~ 1e300``), the increment is taken scaled,
+        ``C_1 (3 pi/8) c^4 (B/c^3 + delta/(1 - c)^2)`` by :func:`_product`; it overflows to
+        ``inf`` only where it is beyond the floats (the log kernel then takes logarithms).
         """
+        out = self._cb(phi, phi_m)
+        lost = (out < _TINY) & (phi > 0.0)
+        coefficient = self._params["coefficient"]
+        scale = coefficient * (3.0 * math.pi / 8.0)
+        with np.errstate(over="ignore"):  # inf where eta_r - 1 is beyond the floats
+            if math.isinf(scale):  # C_1 near the largest float: never form C_1 3 pi/8
+                out = _product(coefficient, 3.0 * math.pi / 8.0, out)
+            else:
+                out *= scale
+        if lost.any():
+            phi_l, pm_l = (a[lost] for a in np.broadcast_arrays(phi, phi_m))
+            c = np.cbrt(phi_l / pm_l)
+            series = _sengun_bracket_series(c)
+            with np.errstate(under="ignore"):
+                series += _cube_root_defect(phi_l, pm_l, c) / ((1.0 - c) * (1.0 - c))
+            out[lost] = _product(coefficient, 3.0 * math.pi / 8.0, series, c, c, c, c)
+        return out
+
+    def _cb(self, phi, phi_m):
+        """``c B``, the increment without its factor ``C_1 (3 pi/8)``."""
         c, beta = _cube_root_beta(phi, phi_m)
         dilute = c < _SENGUN_C_SWITCH
         if dilute.all():
-            out = self._series_cb(c, _cube_root_defect(phi, phi_m, c))
-        else:
-            with np.errstate(divide="ignore", invalid="ignore"):  # c = 0 is in `dilute`
-                out = self._direct_bracket(c, beta)
-            out *= c
-            if dilute.any():
-                phi_d, pm_d = np.broadcast_arrays(phi, phi_m)
-                cd = c[dilute]
-                out[dilute] = self._series_cb(
-                    cd, _cube_root_defect(phi_d[dilute], pm_d[dilute], cd))
-        out *= self._params["coefficient"] * (3.0 * math.pi / 8.0)
+            return self._series_cb(c, _cube_root_defect(phi, phi_m, c))
+        with np.errstate(divide="ignore", invalid="ignore"):  # c = 0 is in `dilute`
+            out = self._direct_bracket(c, beta)
+        out *= c
+        if dilute.any():
+            phi_d, pm_d = np.broadcast_arrays(phi, phi_m)
+            cd = c[dilute]
+            out[dilute] = self._series_cb(
+                cd, _cube_root_defect(phi_d[dilute], pm_d[dilute], cd))
         return out
 
     @staticmethod
@@ -727,7 +826,15 @@ class SengunProbsteinModel(ViscosityModel):
     @_kernel
     def _log_relative_viscosity(self, phi, phi_m):
         out = self._increment(phi, phi_m)
-        return np.log1p(out, out=out)
+        np.log1p(out, out=out)
+        if out.size and out.max() == math.inf:
+            # eta_r beyond the floats: ln C_1 + ln(3 pi/8) + ln(c B), the neglected
+            # ln(1 + 1/increment) being below 1e-308
+            over = np.isinf(out)
+            phi_o, pm_o = (a[over] for a in np.broadcast_arrays(phi, phi_m))
+            out[over] = np.log(self._cb(phi_o, pm_o))
+            out[over] += math.log(self._params["coefficient"]) + math.log(3.0 * math.pi / 8.0)
+        return out
 
     @_kernel
     def _relative_viscosity(self, phi, phi_m):
@@ -799,12 +906,28 @@ class ModifiedNModel(ViscosityModel):
         x = log1m_ratio(phi, phi_m)
         a = self._params["n"] - 1.0
         scale = self._params["intrinsic_viscosity"] * phi_m
-        if a == 0.0:
-            return -scale * x
-        x *= -a
-        np.expm1(x, out=x)
-        x *= scale / a
-        return x
+        with np.errstate(over="ignore"):  # inf only where ln eta_r itself is beyond the floats
+            if a == 0.0:
+                return -scale * x
+            y, lost = x, None
+            if _flagged_in_place(np.multiply, y, -a):
+                # a x lost bits in the subnormals (n - 1 ~ 1e-15, phi ~ 1e-300): there
+                # expm1(a x) = a x to 1e-300, and ln eta_r is the limit -[eta] phi_m x
+                x = log1m_ratio(phi, phi_m)
+                with np.errstate(under="ignore"):
+                    y = x * -a
+                lost = (y < _TINY) & (x != 0.0)
+            np.expm1(y, out=y)
+            factor = scale / a
+            huge = np.isinf(factor)
+            if huge.any():  # [eta] phi_m/(n - 1) is beyond the floats: never form it
+                with np.errstate(invalid="ignore"):  # inf * 0, discarded by the where
+                    y = np.where(huge, y * scale / a, y * factor)
+            else:
+                y *= factor
+            if lost is not None and lost.any():
+                y[lost] = -(np.broadcast_to(scale, x.shape)[lost] * x[lost])
+        return y
 
     @_kernel
     def _relative_viscosity(self, phi, phi_m):
@@ -862,9 +985,21 @@ class ChongModel(ViscosityModel):
 
     @_kernel
     def _log_relative_viscosity(self, phi, phi_m):
-        out = self._ratio(phi, phi_m)
+        coefficient = self._params["coefficient"]
+        out = phi / (phi_m - phi)  # u/(1 - u): finite and normal for every normal phi
+        flagged = _flagged_in_place(np.multiply, out, coefficient)
+        if flagged:  # C r beyond the floats or in the subnormals (C ~ 1e300 or 1e-300)
+            r = phi / (phi_m - phi)
+            with np.errstate(over="ignore", under="ignore"):
+                out = r * coefficient
+            over, lost = np.isinf(out), (out < _TINY) & (r > 0.0)
         np.log1p(out, out=out)
         out *= 2.0
+        if flagged:
+            # 2 ln(1 + C r) = 2 (ln C + ln r) + 2 ln(1 + 1/(C r)), the last below 1e-308
+            out[over] = 2.0 * (np.log(r[over]) + math.log(coefficient))
+            # = 2 C r to 1e-308 (log1p(t) = t - t^2/2), with 2 C r taken scaled
+            out[lost] = _product(2.0, coefficient, r[lost])
         return out
 
     @_kernel
@@ -923,22 +1058,45 @@ class StormsModel(ViscosityModel):
 
     def _ratio(self, phi, phi_m):
         out = self._params["coefficient"] * phi
-        out /= one_minus_ratio(phi, phi_m)
+        with np.errstate(over="ignore"):  # inf beyond the floats (R ~ 1e300 near phi_m)
+            out /= one_minus_ratio(phi, phi_m)
         return out
 
     @_kernel
     def _log_relative_viscosity(self, phi, phi_m):
-        out = self._ratio(phi, phi_m)
+        coefficient, factor = self._params["coefficient"], self._params["exponent_factor"]
+        out, flagged = _flagged(np.multiply, coefficient, phi)
+        w = one_minus_ratio(phi, phi_m)
+        flagged = flagged or _flagged_in_place(np.divide, out, w)
+        if flagged:  # R phi/(1 - u) beyond the floats or in the subnormals: from scratch
+            with np.errstate(over="ignore", under="ignore"):
+                rp = coefficient * phi
+                out = rp / w
+            over, lost = np.isinf(out), (rp < _TINY) & (phi > 0.0)
         np.log1p(out, out=out)
-        out *= self._params["exponent_factor"] * phi_m
+        with np.errstate(over="ignore"):  # inf only where ln eta_r itself is beyond the floats
+            out *= factor * phi_m
+            if flagged:
+                phi_o, pm_o = (a[over] for a in np.broadcast_arrays(phi, phi_m))
+                # ln(1 + t) = ln R phi - ln(1 - u) + ln(1 + 1/t), the last below 1e-308
+                out[over] = (factor * pm_o) * (np.log(rp[over]) - log1m_ratio(phi_o, pm_o))
+                # = t to 1e-292 (log1p(t) = t - t^2/2): 3.3 phi_m R phi/(1 - u), scaled
+                phi_l, pm_l = (a[lost] for a in np.broadcast_arrays(phi, phi_m))
+                out[lost] = _product(factor, pm_l, coefficient, phi_l, divisor=w[lost])
         return out
 
     @_kernel
     def _relative_viscosity(self, phi, phi_m):
         out = self._ratio(phi, phi_m)
+        over = np.isinf(out) if out.size and out.max() == math.inf else None
         out += 1.0
         with np.errstate(over="ignore"):  # inf where eta_r is beyond the floats
-            return np.power(out, self._params["exponent_factor"] * phi_m, out=out)
+            out = np.power(out, self._params["exponent_factor"] * phi_m, out=out)
+        if over is not None:  # R phi/(1 - u) beyond the floats, eta_r maybe not: exp(ln)
+            phi_o, pm_o = (a[over] for a in np.broadcast_arrays(phi, phi_m))
+            with np.errstate(over="ignore"):
+                out[over] = np.exp(self._log_relative_viscosity(phi_o, pm_o))
+        return out
 
 
 # -- empirical series ----------------------------------------------------------------------------
@@ -1002,12 +1160,11 @@ class ThomasModel(ViscosityModel):
         out = p["c"] * phi
         with np.errstate(over="ignore"):  # inf where eta_r is beyond the floats
             np.exp(out, out=out)
-        out *= p["b"]
-        over = np.isinf(out)
-        if over.any():  # exp(c phi) overflowed: b exp(c phi) = exp(c phi + ln b) may not
-            with np.errstate(over="ignore"):
+            out *= p["b"]
+            over = np.isinf(out)
+            if over.any():  # exp(c phi) overflowed: b exp(c phi) = exp(c phi + ln b) may not
                 out[over] = np.exp(p["c"] * phi[over] + math.log(p["b"]))
-        out += phi * (2.5 + p["a2"] * phi)
+            out += phi * (2.5 + p["a2"] * phi)
         return out
 
     @_kernel
@@ -1079,26 +1236,63 @@ class PowerSeriesModel(ViscosityModel):
     )
     uses_max_packing: ClassVar[bool] = False
 
-    def _increment(self, phi):
-        """``eta_r - 1``, NaN where ``eta_r <= 0``."""
-        coefficients = self._params["coefficients"]
+    @staticmethod
+    def _horner(coefficients, phi):
+        """``A_1 phi + ... + A_k phi^k`` by Horner's rule."""
         out = np.full_like(phi, coefficients[-1])
         for a in coefficients[-2::-1]:
             out *= phi
             out += a
         out *= phi
-        out[out <= -1.0] = np.nan
         return out
+
+    def _increment(self, phi):
+        """``(eta_r - 1, over)``: NaN where ``eta_r <= 0``; ``over`` is None, or where
+        Horner's rule overflowed (its partial sums are bounded by ``sum |A_i|``, so only
+        coefficients near the largest float do: :meth:`_scaled` gives those points)."""
+        coefficients = self._params["coefficients"]
+        over = None
+        try:
+            with np.errstate(over="raise", under="ignore"):
+                out = self._horner(coefficients, phi)
+        except FloatingPointError:
+            with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+                out = self._horner(coefficients, phi)
+            over = ~np.isfinite(out)
+        out[out <= -1.0] = np.nan
+        return out, over
+
+    def _scaled(self, phi):
+        """``(k, s)`` with ``eta_r = 2^k s``: the series of the coefficients scaled by the
+        power of two ``2^-k`` that brings ``sum |A_i|`` below 1 (exact, but for coefficients
+        below ``2^(k - 1022)``, which are then negligible), so nothing overflows; NaN where
+        ``eta_r <= 0``."""
+        coefficients = self._params["coefficients"]
+        k = math.frexp(max(abs(a) for a in coefficients))[1] + math.ceil(
+            math.log2(len(coefficients)))
+        with np.errstate(under="ignore"):
+            s = self._horner([math.ldexp(a, -k) for a in coefficients], phi)
+            s += math.ldexp(1.0, -k)
+        s[s <= 0.0] = np.nan
+        return k, s
 
     @_kernel
     def _log_relative_viscosity(self, phi, phi_m):
-        out = self._increment(phi)
-        return np.log1p(out, out=out)
+        out, over = self._increment(phi)
+        np.log1p(out, out=out)
+        if over is not None and over.any():  # ln eta_r = k ln 2 + ln s, finite
+            k, s = self._scaled(phi[over])
+            out[over] = np.log(s) + k * math.log(2.0)
+        return out
 
     @_kernel
     def _relative_viscosity(self, phi, phi_m):
-        out = self._increment(phi)
+        out, over = self._increment(phi)
         out += 1.0
+        if over is not None and over.any():  # eta_r = 2^k s, inf only if beyond the floats
+            k, s = self._scaled(phi[over])
+            with np.errstate(over="ignore"):
+                out[over] = np.ldexp(s, k)
         return out
 
     may_be_undefined = True
