@@ -99,13 +99,14 @@ def test_equal_spheres_match_the_exact_bispherical_solutions(xi):
     assert X11A(xi, 1.0) == pytest.approx(x11, rel=2e-8)  # 240 terms (2.2e-7 with 160)
 
 
-@pytest.mark.parametrize("lam", [0.02, 0.05, 1.0, 13.0])
+@pytest.mark.parametrize("lam", [0.008, 0.01, 0.02, 0.05, 1.0, 13.0, 16.0, 20.0])
 def test_the_default_terms_converge_to_rtol_over_the_declared_size_ratios(lam):
     # 160 terms gave estimates up to 1.9e-4 at lam = 16 (a false alarm: the error was 4e-5),
     # so the default model warned inside its own range; 240 terms stayed below 8.6e-5 up to
     # lam = 20 by the old estimate, which was up to 18 times too small. By the honest one
     # (tests/test_resistance_error_estimate.py) 240 terms reach 1e-4 for about
-    # 0.02 <= lam <= 13; beyond, the model warns and says to raise terms (next test).
+    # 0.02 <= lam <= 14; the default terms = "auto" takes more beyond (up to 400: enough
+    # down to lam = 0.0075), so it no longer warns anywhere in 0.008 <= lam <= 20.
     model = solderpaste.load("resistance", "jeffrey-onishi")
     xi = np.logspace(-6, 1, 57)
     with warnings.catch_warnings():
@@ -116,10 +117,10 @@ def test_the_default_terms_converge_to_rtol_over_the_declared_size_ratios(lam):
 
 
 @pytest.mark.parametrize("lam", [0.01, 16.0, 20.0])
-def test_beyond_that_the_default_warns_and_400_terms_converge(lam):
+def test_beyond_that_240_terms_warn_and_400_terms_converge(lam):
     xi = np.logspace(-6, 1, 57)
     with pytest.warns(SeriesConvergenceWarning, match=r"raise terms \(up to 400\)"):
-        solderpaste.load("resistance", "jeffrey-onishi").shear(xi, lam)
+        solderpaste.load("resistance", "jeffrey-onishi", terms=240).shear(xi, lam)
     model = solderpaste.load("resistance", "jeffrey-onishi", terms=400)
     with warnings.catch_warnings():
         warnings.simplefilter("error", SeriesConvergenceWarning)

@@ -45,9 +45,9 @@ _WINDOW = 38.0
 #: Below this ``mean / std`` the truncated normal is the half-normal to the last digit (it
 #: differs by a relative ``m sqrt(k)`` or so): its fractional moments are the closed form.
 _HALF_NORMAL = 1e-20
-#: The nodes and weights of Gauss–Legendre on ``[0, 1]``, built on first use (numpy is
-#: imported lazily).
-_GAUSS_LEGENDRE: list = []
+#: The nodes and weights of Gauss–Legendre on ``[0, 1]``, by number of nodes, built on
+#: first use (numpy is imported lazily).
+_GAUSS_LEGENDRE: dict = {}
 #: The integer-order partial moment's recurrence is kept where its running error bound is
 #: below this (relative); elsewhere, while ``s^k f(s)`` still rises at ``r``, it subtracts
 #: the boundary term ``r^j f(r)`` from a larger sum (measured against mpmath for N(1, 0.2²):
@@ -57,18 +57,22 @@ _GAUSS_LEGENDRE: list = []
 #: by up to 10 times: a lower one sends more radii to the quadrature (2.5 times the cost
 #: of the volume-weighted cdf at 5e-15) for no digit.
 _RECURRENCE_TOLERANCE = 1e-14
-#: The exponent drops ``u`` [1] at which :meth:`NormalDistribution._rising_moment` splits its
-#: integral (each piece by 12-point Gauss–Legendre: below ``exp(-50)`` nothing is left).
-_RISING_DROPS = (0.0, 1.0, 2.5, 5.0, 9.0, 15.0, 24.0, 36.0, 50.0)
+#: The pieces of :meth:`NormalDistribution._rising_moment`'s integral: the exponent drop
+#: ``u`` [1] at each piece's end and its Gauss–Legendre nodes (below ``exp(-40)`` = 4e-18 of
+#: the integrand's largest value nothing is left). Four pieces of 12 nodes, and none past
+#: ``y = 1`` (mostly two or three are left): the volume-weighted cdf of 1e5 radii is 2.2-2.8
+#: times faster than with the eight 12-node pieces to ``u = 50`` used before, and as
+#: accurate against mpmath (``3e-14 + 2 z² eps``; tests/test_normal_volume_cdf.py).
+_RISING_PIECES = ((3.0, 12), (9.0, 12), (20.0, 12), (40.0, 12))
 
 
-def _gauss_legendre():
-    if not _GAUSS_LEGENDRE:
+def _gauss_legendre(n: int = _NEAR_NODES):
+    if n not in _GAUSS_LEGENDRE:
         import numpy as np
 
-        nodes, weights = np.polynomial.legendre.leggauss(_NEAR_NODES)
-        _GAUSS_LEGENDRE.extend((0.5 * (nodes + 1.0), 0.5 * weights))
-    return _GAUSS_LEGENDRE
+        nodes, weights = np.polynomial.legendre.leggauss(n)
+        _GAUSS_LEGENDRE[n] = (0.5 * (nodes + 1.0), 0.5 * weights)
+    return _GAUSS_LEGENDRE[n]
 
 
 def _power_exp(x: float, k: float, t: float) -> float:
@@ -586,10 +590,12 @@ class NormalDistribution(SizeDistribution):
             A = -z\\,d, \\quad B = d^2/2,
 
         ``d = r/std``, ``z = (r - mean)/std``: a positive, decreasing integrand (``A + k >=
-        0`` below the peak), below ``exp(-(A + k) y - B y²)``. That bound falls by
-        :data:`_RISING_DROPS` at the ends of the pieces, each integrated by 12-point
-        Gauss–Legendre; ``r^{k+1}`` and ``f(r)`` are multiplied without an intermediate
-        under- or overflow (:func:`_power_exp_array`, ``r`` = 1e-300)."""
+        0`` below the peak), below ``exp(-(A + k) y - B y²)``. That bound falls by the drops
+        of :data:`_RISING_PIECES` at the ends of the pieces, each integrated by Gauss–Legendre
+        (only where it begins before ``y = 1``: near ``r = 0``, where the integrand is nearly
+        ``(1 - y)^k``, the first piece alone); ``r^{k+1}`` and ``f(r)`` are multiplied
+        without an intermediate under- or overflow (:func:`_power_exp_array`, ``r`` =
+        1e-300)."""
         import numpy as np
 
         r = np.asarray(r, dtype=float)
@@ -602,19 +608,23 @@ class NormalDistribution(SizeDistribution):
             return out
         z, d, slope = z[keep], d[keep], slope[keep]
         rate = np.maximum(slope + k, 0.0)
-        drops = np.asarray(_RISING_DROPS)
-        # the ends y(u) of the pieces: the root of rate y + (d y)²/2 = u, without overflow
-        root = np.hypot(rate[:, None], math.sqrt(2.0) * d[:, None] * np.sqrt(drops))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ends = np.where(drops > 0.0, 2.0 * drops / (rate[:, None] + root), 0.0)
-        ends = np.minimum(ends, 1.0)
-        nodes, weights = _gauss_legendre()
-        lo, width = ends[:, :-1], np.diff(ends, axis=1)
-        y = lo[..., None] + width[..., None] * nodes
-        with np.errstate(divide="ignore", over="ignore", under="ignore"):
-            dy = d[:, None, None] * y
-            values = np.exp(k * np.log1p(-y) - slope[:, None, None] * y - 0.5 * dy * dy)
-        integral = np.sum(width * (values @ weights), axis=1)
+        integral = np.zeros(z.shape)
+        start = np.zeros(z.shape)  # y where the piece begins
+        for drop, n in _RISING_PIECES:
+            # the piece's end y(u): the root of rate y + (d y)²/2 = u, without overflow
+            end = np.minimum(2.0 * drop / (rate + np.hypot(rate, math.sqrt(2.0 * drop) * d)),
+                             1.0)
+            width = end - start
+            live = np.flatnonzero(width > 0.0)  # (none once the pieces are past y = 1)
+            if live.size == 0:
+                break
+            nodes, weights = _gauss_legendre(n)
+            y = start[live, None] + width[live, None] * nodes
+            with np.errstate(divide="ignore", over="ignore", under="ignore"):
+                dy = d[live, None] * y
+                values = np.exp(k * np.log1p(-y) - slope[live, None] * y - 0.5 * dy * dy)
+            integral[live] += width[live] * (values @ weights)
+            start = end
         with np.errstate(divide="ignore"):
             log_rest = (np.log(integral) - 0.5 * z * z - self._log_mass - math.log(_SQRT_2PI)
                         - math.log(self._sigma))

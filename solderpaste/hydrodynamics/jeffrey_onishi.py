@@ -28,7 +28,7 @@ near-contact form ``g1/xi + g2 ln(1/xi) + A11X + g3 xi ln(1/xi)`` with the const
 ``A11X = 1 - g1/4 - g3 + sum d`` computed from the series, as Jeffrey & Onishi do, not typed in.
 
 The numbers ``P`` are computed once per process in float64 by a vectorised reading of the
-recurrence (:func:`coefficient_table`, 0.1-1 s for the default 240 terms, 2 s for 400) and
+recurrence (:func:`coefficient_table`, 0.1-1 s for 240 terms, 2 s for 400) and
 checked in the tests against the same recurrence in exact rational arithmetic
 (:func:`exact_coefficients`). Every evaluation checks its own convergence: the estimate
 (:func:`resistance`) is the spread of the remainder's partial sums over the last half of the
@@ -36,18 +36,22 @@ terms plus a geometric bound on the slow tail of an unequal pair, at least the e
 400 terms for every ``terms`` from 8 to 240, ``lam`` from 0.01 to 20 and ``xi`` from ``1e-4``
 to 10.
 
-With 240 terms (the default) the error against the exact bispherical solutions for equal
-spheres (Stimson & Jeffery 1926, Brenner 1961) is below 2e-8 relative at every gap from
-``1e-6`` to ``10`` (2.2e-7 with 160). The convergence estimate stays below the default
-``rtol`` of 1e-4 at every gap for size ratios from about 0.02 to 13 (``Y11A``: 7.5e-5 at
-``lam = 0.02``, 4.7e-5 at 13); beyond, the default warns: ``Y11A``'s estimate is 1.3e-4 at
+With 240 terms the error against the exact bispherical solutions for equal spheres
+(Stimson & Jeffery 1926, Brenner 1961) is below 2e-8 relative at every gap from ``1e-6`` to
+``10`` (2.2e-7 with 160). The convergence estimate stays below the default ``rtol`` of 1e-4 at
+every gap (``xi`` from 1e-8 to 100) for size ratios from 0.0174 to 14.5 (``Y11A``: 7.5e-5 at
+``lam = 0.02``, 4.7e-5 at 13); beyond, 240 terms warn: ``Y11A``'s estimate is 1.3e-4 at
 ``lam = 16``, 1.4e-4 at 20 and 2.7e-4 at 0.01 (the error against 400 terms there is 2e-5 to
 4e-5: the estimate is cautious, by a factor of up to 4). The series needs ``terms >>
-max(lam, 1/lam)``: beyond ``lam = 20`` the small sphere sees the large one as a wall (use the
-``sphere-wall`` model there), and below ``lam ~ 0.01`` the near-contact tail of a vanishing
-partner is not summed to ``rtol`` (at ``xi = 1e-6`` the value of ``Y11A`` at ``lam = 1e-6``,
-0.9993, even dips below Stokes' drag of 1): the estimate says so, and the default
-``unconverged = "warn"`` warns; raise ``terms`` (up to 400) there.
+max(lam, 1/lam)``, so the models' default ``terms = "auto"`` (:func:`auto_terms`) takes at
+each size ratio the fewest of 240, 280, 320, 360 and 400 terms that reach ``rtol`` there
+(280 reach 1e-4 for 0.0136 <= lam <= 17.2, 320 for 0.0106-20, 360 for 0.0089-20, 400 for
+0.0075-20): 240, the same values bit for bit, for ``0.018 <= lam <= 14``, and no warning for
+``0.0075 <= lam <= 20``. Beyond ``lam = 20`` the small sphere sees the large one as a wall
+(use the ``sphere-wall`` model there), and below ``lam ~ 0.0075`` the near-contact tail of a
+vanishing partner is not summed to ``rtol`` even by 400 terms (at ``xi = 1e-6`` the value of
+``Y11A`` at ``lam = 1e-6``, 0.9993, even dips below Stokes' drag of 1): the estimate says so,
+and the default ``unconverged = "warn"`` warns.
 
 References
 ----------
@@ -76,8 +80,8 @@ from solderpaste.core.resistance import (
 )
 
 __all__ = [
-    "FUNCTIONS", "JeffreyOnishi", "JeffreyOnishiNearField", "X11A", "Y11A", "coefficient_table",
-    "contact_constant", "exact_coefficients", "far_field", "far_field_x12a",
+    "FUNCTIONS", "JeffreyOnishi", "JeffreyOnishiNearField", "X11A", "Y11A", "auto_terms",
+    "coefficient_table", "contact_constant", "exact_coefficients", "far_field", "far_field_x12a",
     "lubrication_coefficients", "near_field", "resistance", "series_coefficients",
 ]
 
@@ -629,9 +633,74 @@ def far_field_x12a(xi, lam, *, terms: int = DEFAULT_TERMS):
 
 
 # -- the models ---------------------------------------------------------------------------------
-_TERMS = Parameter("terms", DEFAULT_TERMS, "1", "highest power of 2/s in the series (even; the "
-                   "coefficients are computed once per process)", kind="int", low=8,
-                   high=MAX_TERMS)
+#: ``terms = "auto"``: for each tolerance level (the largest level at or below ``rtol`` is
+#: used; below 1e-5 every size ratio gets 400 terms), the size ratios ``lo <= lam <= hi`` for
+#: which each candidate count's convergence estimate meets the level at every gap: the
+#: smallest candidate that does is taken, 400 terms elsewhere. Measured with both functions
+#: on 405 size ratios from 1e-3 to 20 and 241 gaps from ``xi = 1e-8`` to 100 (every bound a
+#: grid step inside the measured one: 240 terms reach 1e-4 for 0.0174 <= lam <= 14.5, 280
+#: for 0.0136-17.2, 320 for 0.0106-20, 360 for 0.0089-20 and 400 for 0.0075-20).
+_AUTO_TERMS = {
+    1e-3: ((240, 0.0038, 20.0), (280, 0.0032, 20.0), (320, 0.0027, 20.0), (360, 0.0024, 20.0)),
+    1e-4: ((240, 0.018, 14.0), (280, 0.014, 16.5), (320, 0.011, 20.0), (360, 0.0092, 20.0)),
+    1e-5: ((240, 0.088, 2.35), (280, 0.072, 4.25), (320, 0.059, 5.05), (360, 0.051, 6.0)),
+}
+
+
+def auto_terms(lam, rtol: float = 1e-4):
+    """The number of terms ``terms = "auto"`` takes at each size ratio ``lam`` [1].
+
+    The smallest of 240, 280, 320, 360 and 400 whose convergence estimate (:func:`resistance`)
+    meets ``rtol`` at every gap for that size ratio, read from a table of size-ratio bounds
+    measured at the tolerances 1e-3, 1e-4 and 1e-5 (the tightest level at or above ``rtol``
+    is used; below 1e-5, 400 terms throughout). With the default ``rtol = 1e-4``: 240 terms
+    for ``0.018 <= lam <= 14`` (the common case, whose values are those of ``terms = 240``),
+    280 up to 16.5, 320 up to 20, and 360 or 400 below ``lam = 0.014``; 400 terms reach
+    ``rtol`` down to ``lam = 0.0075``, below which the estimate still exceeds it (the
+    model warns there).
+
+    Returns
+    -------
+    numpy.ndarray of int
+        The terms at each ``lam``, of ``lam``'s shape.
+
+    Examples
+    --------
+    >>> auto_terms([0.005, 0.01, 0.1, 1.0, 16.0, 20.0]).tolist()
+    [400, 360, 240, 240, 280, 320]
+    """
+    import numpy as np
+
+    lam = np.asarray(lam, dtype=float)
+    levels = [level for level in _AUTO_TERMS if level <= rtol]
+    out = np.full(lam.shape, MAX_TERMS, dtype=int)
+    if not levels:
+        return out
+    undecided = np.ones(lam.shape, dtype=bool)
+    for count, low, high in _AUTO_TERMS[max(levels)]:
+        take = undecided & (lam >= low) & (lam <= high)
+        out[take] = count
+        undecided &= ~take
+    return out
+
+
+class _Terms(Parameter):
+    """``terms``: an integer in [8, 400], or ``"auto"`` (:func:`auto_terms`)."""
+
+    def allowed(self) -> str:
+        return (f"an integer in [8, {MAX_TERMS}], or 'auto' (240 to {MAX_TERMS} terms chosen "
+                "from the size ratio)")
+
+    def validate(self, value: Any, owner: str) -> Any:
+        if isinstance(value, str) and value.strip().lower() == "auto":
+            return "auto"
+        return super().validate(value, owner)
+
+
+_TERMS = _Terms("terms", "auto", "1", "highest power of 2/s in the series (even; the "
+                "coefficients are computed once per process), or 'auto': 240 where that "
+                "converges to rtol (1e-4 for the near-field form), up to 400 beyond",
+                kind="int", low=8, high=MAX_TERMS)
 _RTOL = Parameter("rtol", 1e-4, "1", "stated relative tolerance of the convergence check",
                   low=1e-15, high=1.0)
 _UNCONVERGED = Parameter("unconverged", "warn", "", "when the convergence estimate exceeds "
@@ -639,11 +708,60 @@ _UNCONVERGED = Parameter("unconverged", "warn", "", "when the convergence estima
                          choices=("warn", "raise", "ignore"))
 
 
+def _longest_table(function: str, terms: int) -> None:
+    """Beyond 240 terms, the coefficients to 400 at once (2 s, once per process): the
+    counts ``"auto"`` takes would otherwise rebuild the table for each longer one."""
+    if terms > DEFAULT_TERMS:
+        coefficient_table(function, MAX_TERMS)
+
+
+def _by_terms(terms, lam, rtol: float, evaluate):
+    """``evaluate(terms, mask)`` for each count of terms among the points (``mask`` None for
+    all of them): one count for an integer ``terms``, and for ``"auto"`` those that
+    :func:`auto_terms` gives at the ``lam`` (one count, all points, in the common case).
+    Returns the values (and estimates), filled in group by group."""
+    import numpy as np
+
+    if terms != "auto":
+        return evaluate(int(terms), None)
+    levels = [level for level in _AUTO_TERMS if level <= rtol]
+    if levels and lam.size:
+        count, low, high = _AUTO_TERMS[max(levels)][0]
+        if low <= lam.min() and lam.max() <= high:  # the common case, at two reductions' cost
+            return evaluate(count, None)
+    counts = auto_terms(lam, rtol)
+    first = int(counts.flat[0]) if counts.size else DEFAULT_TERMS
+    if counts.size == 0 or np.all(counts == first):
+        return evaluate(first, None)
+    out = None
+    for count in np.unique(counts):
+        mask = counts == count
+        part = evaluate(int(count), mask)
+        if out is None:
+            out = tuple(np.empty(lam.shape) for _ in part)
+        for whole, piece in zip(out, part):
+            whole[mask] = piece
+    return out
+
+
 class JeffreyOnishi(PairResistance):
     """Exact ``X11A`` and ``Y11A`` of two spheres at any gap (Jeffrey & Onishi 1984).
 
     The resummed twin-multipole series of :mod:`solderpaste.hydrodynamics.jeffrey_onishi`,
     checked for convergence to ``rtol`` at every point.
+
+    Parameters
+    ----------
+    terms : int or "auto"
+        Highest power of ``2/s`` summed, 8 to 400. ``"auto"`` (the default) takes, at each
+        size ratio, the fewest of 240, 280, ..., 400 that converge to ``rtol`` there
+        (:func:`auto_terms`): 240 (the same values as ``terms = 240``) for ``0.018 <= lam <=
+        14`` at the default ``rtol``, more towards ``lam = 20`` and below 0.018; it warns
+        only below ``lam = 0.0075``. An integer is used at every size ratio.
+    rtol : float
+        Relative tolerance [1] of the convergence check (default 1e-4).
+    unconverged : {"warn", "raise", "ignore"}
+        What a point whose convergence estimate exceeds ``rtol`` gives.
 
     Examples
     --------
@@ -666,23 +784,49 @@ class JeffreyOnishi(PairResistance):
     def _shear(self, xi, lam):
         return self._checked("Y11A", xi, lam)
 
+    def _series(self, function, xi, lam):
+        """``(value, error, terms)``: :func:`resistance` with this model's ``terms`` (an
+        array of the counts used where ``terms = "auto"`` chose more than one)."""
+        import numpy as np
+
+        def evaluate(count, mask):
+            _longest_table(function, count)
+            if mask is None:
+                return (*resistance(function, xi, lam, terms=count),
+                        np.broadcast_to(count, xi.shape))
+            return (*resistance(function, xi[mask], lam[mask], terms=count),
+                    np.full(int(mask.sum()), count))
+
+        return _by_terms(self.terms, lam, self.rtol, evaluate)
+
     def _error(self, which, xi, lam):
-        return resistance("X11A" if which == "squeeze" else "Y11A", xi, lam,
-                          terms=self.terms)[1]
+        return self._series("X11A" if which == "squeeze" else "Y11A", xi, lam)[1]
 
     def _checked(self, function, xi, lam):
         import numpy as np
 
-        value, error = resistance(function, xi, lam, terms=self.terms)
+        value, error, used = self._series(function, xi, lam)
         if self.unconverged != "ignore":
             relative = error / np.abs(value)
             bad = relative > self.rtol
             if bad.any():
+                most = int(np.max(used[bad]))
+                if self.terms != "auto":
+                    advice = "raise terms (up to 400) or rtol."
+                    shown = f"terms = {self.terms}"
+                elif most < MAX_TERMS:
+                    advice = "give terms (up to 400) or raise rtol."
+                    shown = f"terms = 'auto' (up to {most} there)"
+                else:
+                    advice = ("no more terms are available (for lam below about 0.0075 the "
+                              "series needs more than 400): raise rtol, or give "
+                              "unconverged = 'ignore' to accept the estimate.")
+                    shown = f"terms = 'auto' ({most} there, the most)"
                 message = (f"{function} of {self._owner()}: the series has not converged to "
-                           f"rtol = {self.rtol:g} with terms = {self.terms} at {int(bad.sum())} "
+                           f"rtol = {self.rtol:g} with {shown} at {int(bad.sum())} "
                            f"of {bad.size} points (worst estimate {float(relative.max()):.2g} at "
                            f"lam = {float(np.broadcast_to(lam, bad.shape)[bad].max()):.4g}); "
-                           "raise terms (up to 400) or rtol.")
+                           + advice)
                 if self.unconverged == "raise":
                     raise ParameterError(message)
                 warnings.warn(message, SeriesConvergenceWarning, stacklevel=6)
@@ -700,7 +844,10 @@ class JeffreyOnishiNearField(PairResistance):
 
     An asymptote for ``xi -> 0``, declared for ``xi < max_gap`` (0.1 by default); ``order``
     keeps fewer terms, down to the thesis' leading order. The constants ``A11X``, ``A11Y`` are
-    computed from the series (:func:`contact_constant`).
+    computed from the series (:func:`contact_constant`) with ``terms`` terms; ``"auto"`` (the
+    default) takes them as :class:`JeffreyOnishi` does at its default ``rtol = 1e-4``
+    (:func:`auto_terms`: 240 for ``0.018 <= lam <= 14``; 240 terms left ``A11Y`` 3.5e-3 off
+    at ``lam = 16``, 280 leave 6e-4).
     """
 
     name = "jeffrey-onishi-near-field"
@@ -712,19 +859,39 @@ class JeffreyOnishiNearField(PairResistance):
     parameters = PairResistance.parameters + (
         _ORDER, max_gap_parameter(0.1, "xi = 2 delta/(a1 + a2)"), BEYOND_MAX_GAP, _TERMS)
 
+    def _form(self, function, xi, lam):
+        def evaluate(count, mask):
+            _longest_table(function, count)
+            if mask is None:
+                return (near_field(function, xi, lam, terms=count, order=self.order),)
+            return (near_field(function, xi[mask], lam[mask], terms=count, order=self.order),)
+
+        return _by_terms(self.terms, lam, 1e-4, evaluate)[0]
+
     def _squeeze(self, xi, lam):
-        return near_field("X11A", xi, lam, terms=self.terms, order=self.order)
+        return self._form("X11A", xi, lam)
 
     def _shear(self, xi, lam):
-        return near_field("Y11A", xi, lam, terms=self.terms, order=self.order)
+        return self._form("Y11A", xi, lam)
 
 
 @lru_cache(maxsize=16)
-def _default_model(terms: int, rtol: float) -> JeffreyOnishi:
+def _default_model(terms: int | str, rtol: float) -> JeffreyOnishi:
     return JeffreyOnishi(terms=terms, rtol=rtol)
 
 
-def X11A(xi, lam, *, terms: int = DEFAULT_TERMS, rtol: float = 1e-4,  # noqa: N802
+def _terms_key(terms):
+    """``terms`` as the cache key of :func:`_default_model`: ``"auto"`` or an int (a bad
+    value is refused by the model, naming it)."""
+    if isinstance(terms, str):
+        return terms
+    try:
+        return int(terms) if float(terms) == int(terms) else terms
+    except (TypeError, ValueError, OverflowError):
+        return terms
+
+
+def X11A(xi, lam, *, terms: int | str = "auto", rtol: float = 1e-4,  # noqa: N802
          errors: str = "raise"):
     """Exact squeeze resistance ``X11A(xi, lam)`` [1] (Jeffrey & Onishi 1984).
 
@@ -737,8 +904,10 @@ def X11A(xi, lam, *, terms: int = DEFAULT_TERMS, rtol: float = 1e-4,  # noqa: N8
         Scaled surface gap ``2 delta/(a1 + a2)``, ``> 0`` (``inf``: isolated spheres).
     lam : float, array_like or xarray.DataArray [1]
         Size ratio ``a2/a1`` in ``(0, 20]``.
-    terms, rtol : int, float
-        Series length and the tolerance of its convergence check (:class:`JeffreyOnishi`).
+    terms, rtol : int or "auto", float
+        Series length (8 to 400, or ``"auto"``: chosen from the size ratio,
+        :func:`auto_terms`) and the tolerance of its convergence check
+        (:class:`JeffreyOnishi`).
     errors : {"raise", "nan"}
         Outside the domain: raise, or return NaN there.
 
@@ -747,10 +916,10 @@ def X11A(xi, lam, *, terms: int = DEFAULT_TERMS, rtol: float = 1e-4,  # noqa: N8
     >>> round(X11A(0.1, 1.0), 4)    # equal spheres: 1/(4 xi) = 2.5 is 38 % low
     4.0321
     """
-    return _default_model(int(terms), float(rtol)).squeeze(xi, lam, errors=errors)
+    return _default_model(_terms_key(terms), float(rtol)).squeeze(xi, lam, errors=errors)
 
 
-def Y11A(xi, lam, *, terms: int = DEFAULT_TERMS, rtol: float = 1e-4,  # noqa: N802
+def Y11A(xi, lam, *, terms: int | str = "auto", rtol: float = 1e-4,  # noqa: N802
          errors: str = "raise"):
     """Exact shear resistance ``Y11A(xi, lam)`` [1] (Jeffrey & Onishi 1984): the force on
     sphere 1 translating across the line of centres, sphere 2 still, neither rotating, is
@@ -761,4 +930,4 @@ def Y11A(xi, lam, *, terms: int = DEFAULT_TERMS, rtol: float = 1e-4,  # noqa: N8
     >>> round(Y11A(0.001, 1.0), 4)  # ln(1/xi)/6 = 1.1513 alone is about half of it
     2.1497
     """
-    return _default_model(int(terms), float(rtol)).shear(xi, lam, errors=errors)
+    return _default_model(_terms_key(terms), float(rtol)).shear(xi, lam, errors=errors)
