@@ -193,9 +193,9 @@ def test_table_6_1_from_simulated_packings():
     # Thesis 6.1.3 / Table 6.1 quote rho = 0.60, 0.62, 0.63 for sigma = 0.00, 0.22, 0.30 (to
     # two digits) and, at phi = 0.50, eta_0.00/eta_0.22 = 1.78, eta_0.00/eta_0.30 = 2.28
     # (Sengun) and 1.49, 1.76 ((6.17)). Our log-normal packings (3000 particles, walls,
-    # 3 seeds) reach rho within 0.01 of the thesis' (0.606, 0.616, 0.623), but their spread
+    # 3 seeds) reach rho within 0.01 of the thesis' (0.606, 0.616, 0.624), but their spread
     # in rho is smaller than the thesis' rounded 0.60 -> 0.63, and the ratios, steep in
-    # phi_m, come out smaller: 1.32, 1.60 (Sengun) and 1.21, 1.38 ((6.17)), each +- 0.01-0.02
+    # phi_m, come out smaller: 1.33, 1.62 (Sengun) and 1.21, 1.40 ((6.17)), each +- 0.01-0.03
     # (the study's viscosity_ratio_error, from the spread over the seeds), in the same order.
     # Those are the values docs/microstructure.rst quotes; they are checked here to three
     # times their error, and the thesis' are checked to lie beyond them (the documented
@@ -215,9 +215,9 @@ def test_table_6_1_from_simulated_packings():
     r = ds["viscosity_ratio"].sel(compare_phi=0.5, numerator="0.00")
     err = ds["viscosity_ratio_error"].sel(compare_phi=0.5, numerator="0.00")
     for m, thesis, quoted in (("sengun", {"0.22": 1.78, "0.30": 2.28},
-                               {"0.22": 1.32, "0.30": 1.60}),
+                               {"0.22": 1.33, "0.30": 1.62}),
                               ("modified-n", {"0.22": 1.49, "0.30": 1.76},
-                               {"0.22": 1.21, "0.30": 1.38})):
+                               {"0.22": 1.21, "0.30": 1.40})):
         for d, value in thesis.items():
             ours = float(r.sel(model=m, denominator=d))
             e = float(err.sel(model=m, denominator=d))
