@@ -73,11 +73,13 @@ for label in ds["distribution"].values:
 # within 0.005, and its separation factors within their last printed digit.
 quick_note = "" if n == 3000 else f"{n} particles only (quick settings)"
 wide = f"log-normal {max(spreads):g}"
+gap_rise = stat("mean_gap", wide)[0] - stat("mean_gap", "equal")[0]
 gap_why = ("not from how the mean is taken: over pairs or over particles, with or without "
            "the particles at the walls, gaps over the pair's own mean radius, or an "
            "isotropic disturbance instead of (5.28) move one of our pastes by at most 0.006 "
            "(checked at 3000 particles); the thesis' gap rises more steeply with sigma "
-           "(0.068 from 0 to 0.477, ours 0.043), and the cause is not found")
+           f"(0.068 from 0 to {max(spreads):g}, ours {gap_rise:.3f}), and the cause is not "
+           "found")
 
 
 def three_sd(label: str, var: str, thesis: float) -> float:
