@@ -467,7 +467,17 @@ def _rerun(args) -> int:
     # nothing against the stored result: it is named, and the stored variables are compared.
     added = sorted(set(b.variables) - set(a.variables))
     b = b.drop_vars(added)
-    extra = f"; new in this version, not compared: {', '.join(added)}" if added else ""
+    # Likewise a description this version gives a variable the stored one had none of: it
+    # documents the same values (the values and every other attribute are still compared).
+    described = sorted(name for name in set(a.variables) & set(b.variables)
+                       if "description" in b.variables[name].attrs
+                       and "description" not in a.variables[name].attrs)
+    for name in described:
+        b.variables[name].attrs.pop("description")
+    notes = [f"new in this version, not compared: {', '.join(added)}"] if added else []
+    if described:
+        notes.append(f"descriptions new in this version: {', '.join(described)}")
+    extra = "".join(f"; {note}" for note in notes)
     if a.identical(b) and not plugin_lines:
         print(f"re-ran {args.group!r} ({info.study}, seed {info.seed}): identical to the stored "
               f"result (timings and history aside{extra})")

@@ -27,3 +27,20 @@ def cf_problems(ds, folder: Path) -> list:
     result = json.loads(report.read_text())["cf:1.11"]
     return [(m["name"], m["msgs"]) for key in ("high_priorities", "medium_priorities")
             for m in result[key] if m["value"][0] != m["value"][1]]
+
+
+def undescribed(ds) -> list[str]:
+    """The variables of ``ds`` that do not describe themselves, each with what it lacks."""
+    problems = []
+    for kind, names in (("data variable", ds.data_vars), ("coordinate", ds.coords)):
+        for name in names:
+            var = ds[name]
+            lacks = [key for key in ("long_name", "units", "description")
+                     if not str(var.attrs.get(key, "")).strip()]
+            if var.dtype.kind in "USO":  # a string variable has no units (CF)
+                lacks = [key for key in lacks if key != "units"]
+            if kind == "coordinate" and var.dims == (name,):  # an index: its long_name says it
+                lacks = [key for key in lacks if key != "description"]
+            if lacks:
+                problems.append(f"{kind} {name!r} lacks {', '.join(lacks)}")
+    return problems

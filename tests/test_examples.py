@@ -16,7 +16,7 @@ from solderpaste.core.errors import UndefinedStatisticWarning
 from solderpaste.core.relaxation import RelaxationConvergenceWarning, RelaxationStartWarning
 from solderpaste.plot import EmptyFigureWarning, save_figures
 
-from cf_check import cf_problems
+from cf_check import cf_problems, undescribed
 
 EXAMPLES = Path(__file__).parents[1] / "examples"
 SCENES = sorted((EXAMPLES / "scenes").glob("*.toml"))
@@ -42,6 +42,7 @@ def test_example_scene_runs_draws_and_round_trips(scene, tmp_path):
         (png, *_) = save_figures(ds, tmp_path, plots)
     assert png.stat().st_size > 5_000
     assert cf_problems(ds, tmp_path) == []  # CF-1.11: the IOOS checker finds no errors
+    assert undescribed(ds) == []  # every variable says what it is (test_variable_descriptions)
     # Reproducible: the stored provenance alone gives the same result again (as `rerun` does).
     again = solderpaste.run(json.loads(ds.attrs["solderpaste_scene"]))
     xr.testing.assert_identical(strip_timings(again), strip_timings(ds))

@@ -64,15 +64,22 @@ _OUTPUTS = (
            "count in the bin / (n_samples * bin width)"),
     Output("expected_bin_density", "1/m", "bin-averaged probability density",
            "(F(high) - F(low)) / bin width: what the histogram should show"),
-    Output("sample_mean", "m", "mean of the sampled radii"),
-    Output("sample_std", "m", "standard deviation of the sampled radii"),
-    Output("sample_min", "m", "smallest sampled radius"),
-    Output("sample_max", "m", "largest sampled radius"),
+    Output("sample_mean", "m", "mean of the sampled radii",
+           "of the n_samples radii drawn at the scene's seed: compare with mean_radius"),
+    Output("sample_std", "m", "standard deviation of the sampled radii",
+           "population standard deviation (ddof 0) of the n_samples radii drawn: compare "
+           "with std_radius"),
+    Output("sample_min", "m", "smallest sampled radius",
+           "the smallest of the n_samples radii drawn at the scene's seed"),
+    Output("sample_max", "m", "largest sampled radius",
+           "the largest of the n_samples radii drawn at the scene's seed"),
     Output("goodness_of_fit_statistic", "1", "goodness-of-fit statistic of the sample",
            "Kolmogorov-Smirnov D for continuous distributions, chi-squared otherwise"),
     Output("goodness_of_fit_p_value", "1", "goodness-of-fit p-value of the sample",
            "probability of a worse fit if the sample came from the distribution"),
-    Output("wall_time", "s", "wall-clock time of the evaluation and sampling"),
+    Output("wall_time", "s", "wall-clock time of the evaluation and sampling",
+           "what describing the distribution cost: its pdf, cdf, quantiles, moments, "
+           "classification and sample, as far as the asked outputs need them"),
 )
 
 #: The outputs of the J-STD-005 classification (one call of ``powder_type`` gives them all).
@@ -296,11 +303,7 @@ class SizeDistributionStudy(Study):
         data_vars: dict[str, Any] = {}
 
         def put(var: str, dims: tuple[str, ...], arr) -> None:
-            o = self.output(var)
-            attrs = {"units": o.units, "long_name": o.long_name}
-            if o.description:
-                attrs["description"] = o.description
-            data_vars[var] = (dims, np.asarray(arr), attrs)
+            data_vars[var] = (dims, np.asarray(arr), self.output(var).attrs())
 
         D, W = ("distribution",), ("weighting",)
         for var, dims in (("probability_density", D + W + ("radius",)),
@@ -339,7 +342,9 @@ class SizeDistributionStudy(Study):
             coords["powder_classification"] = (
                 "distribution", [res.get("powder_classification", "") for res in results],
                 {"long_name": "J-STD-005 classification, in words (type, band, fractions "
-                              "below and above, coarser types, notes)"})
+                              "below and above, coarser types, notes)",
+                 "description": "the powder type of powder_type, said in full for a "
+                                "reader of the archive"})
         if "band_fraction" in data_vars or "band_qualifies" in data_vars:
             types = list(POWDER_TYPES)
             coords["powder_type_band"] = ("powder_type_band", np.asarray(types),
@@ -347,11 +352,17 @@ class SizeDistributionStudy(Study):
             coords["band_low_diameter"] = ("powder_type_band",
                                            np.array([POWDER_TYPES[t][0] for t in types]),
                                            {"units": "m", "long_name": "smallest diameter of "
-                                                                       "the type's band"})
+                                                                       "the type's band",
+                                            "description": "J-STD-005's lower diameter of "
+                                                           "the band that must hold 80 % of "
+                                                           "the powder"})
             coords["band_high_diameter"] = ("powder_type_band",
                                             np.array([POWDER_TYPES[t][1] for t in types]),
                                             {"units": "m", "long_name": "largest diameter of "
-                                                                        "the type's band"})
+                                                                        "the type's band",
+                                             "description": "J-STD-005's upper diameter of "
+                                                            "the band that must hold 80 % of "
+                                                            "the powder"})
         if component_labels:
             coords["component"] = ("component", component_labels,
                                    {"long_name": "mixture component"})
@@ -379,14 +390,22 @@ class SizeDistributionStudy(Study):
                     put(var, D, np.array([res[var] for res in results]))
             coords["goodness_of_fit_test"] = ("distribution",
                                               [res["goodness_of_fit_test"] for res in results],
-                                              {"long_name": "goodness-of-fit test"})
+                                              {"long_name": "goodness-of-fit test",
+                                               "description": "the test of the sample "
+                                               "against the distribution: Kolmogorov-Smirnov "
+                                               "where the distribution has no atoms, Pearson's "
+                                               "chi-squared otherwise"})
             coords["bin"] = ("bin", 0.5 * (edges[:-1] + edges[1:]),
                              {"units": "m", "long_name": "centre of the histogram bin "
                                                         "(radius)"})
-            coords["bin_low"] = ("bin", edges[:-1], {"units": "m",
-                                                     "long_name": "lower edge of the bin"})
-            coords["bin_high"] = ("bin", edges[1:], {"units": "m",
-                                                     "long_name": "upper edge of the bin"})
+            coords["bin_low"] = ("bin", edges[:-1], {
+                "units": "m", "long_name": "lower edge of the bin",
+                "description": "bins equal in radius from the smallest to the largest radius "
+                "sampled of every powder"})
+            coords["bin_high"] = ("bin", edges[1:], {
+                "units": "m", "long_name": "upper edge of the bin",
+                "description": "bins equal in radius from the smallest to the largest radius "
+                "sampled of every powder"})
         put("wall_time", D, np.array([res["wall_time"] for res in results]))
         ds = xr.Dataset(data_vars, coords=coords)
         ds.attrs["n_samples"] = int(p["n_samples"])
@@ -405,11 +424,15 @@ def _distribution_coords(labels, entries, models) -> dict[str, Any]:
     return {
         "distribution": ("distribution", labels, {"long_name": "size distribution"}),
         "distribution_name": ("distribution", [e[1] for e in entries],
-                              {"long_name": "registry name of the size distribution"}),
+                              {"long_name": "registry name of the size distribution",
+                               "description": "the plugin name the distribution was loaded "
+                               "by"}),
         "distribution_parameters": ("distribution",
                                     [json.dumps(m.params, sort_keys=True) for m in models],
                                     {"long_name": "parameters of the size distribution "
-                                                  "(JSON, SI units)"}),
+                                                  "(JSON, SI units)",
+                                     "description": "the parameters the distribution was "
+                                     "evaluated with, by name"}),
         "weighting": ("weighting", list(_WEIGHTINGS),
                       {"long_name": "what the distribution counts: particles or volume"}),
     }
@@ -1209,10 +1232,8 @@ class DistributionWorkPrecision(Study):
                 "sampling_wall_time": D + ("sample_size",)}
         data_vars: dict[str, Any] = {}
         for var in wanted:
-            o = self.output(var)
-            attrs = {"units": o.units, "long_name": o.long_name, "description": o.description}
             data_vars[var] = (dims[var], np.stack([np.asarray(r[var]) for r in results]),
-                              attrs)
+                              self.output(var).attrs())
         coords: dict[str, Any] = {
             **_distribution_coords(labels, entries, models),
             "order": ("order", np.asarray(orders), {"units": "1",

@@ -45,7 +45,9 @@ def _rule_outputs(rule: str) -> tuple[Output, ...]:
         Output(f"{prefix}_wall_time", "s", f"{name}: wall-clock time",
                f"best of repeats, after one untimed call; a call under {_MIN_REPEAT_TIME:g} s "
                "is repeated within a timing and the time divided"),
-        Output(f"{prefix}_evaluations", "1", f"{name}: integrand evaluations"),
+        Output(f"{prefix}_evaluations", "1", f"{name}: integrand evaluations",
+               "points at which the rule evaluated the integrand: its cost in calls, "
+               f"against its {per}"),
     ]
     if knob == "tolerance":
         outs.insert(2, Output(f"{prefix}_error_estimate", "1",
@@ -195,7 +197,9 @@ class GambaEstimate(Study):
                                                  "two-dimensional (5.3) or a reading of (5.4)"}),
             "dimension": ("estimate", np.array([2 if e == "two-dimensional" else 3
                                                 for e in estimates], np.int64),
-                          {"units": "1", "long_name": "dimension of the packing"}),
+                          {"units": "1", "long_name": "dimension of the packing",
+                           "description": "2 for the two-dimensional estimate (5.3), 3 for "
+                           "the readings of (5.4)"}),
             "order": ("order", np.asarray(orders, np.int64),
                       {"units": "1", "long_name": "Gauss-Legendre points per axis"}),
             "tolerance": ("tolerance", np.asarray(tolerances, float),

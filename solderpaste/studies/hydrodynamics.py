@@ -62,8 +62,11 @@ def _model_coords(choices) -> dict[str, Any]:
     return {
         "model": ("model", [c.label() for c in choices], {"long_name": "resistance model"}),
         "model_name": ("model", [c.name for c in choices],
-                       {"long_name": "registry name of the resistance model"}),
-        "model_parameters": ("model", fixed, {"long_name": "model parameters (JSON)"}),
+                       {"long_name": "registry name of the resistance model",
+                        "description": "the plugin name the resistance model was loaded by"}),
+        "model_parameters": ("model", fixed, {"long_name": "model parameters (JSON)",
+                                              "description": "the model's fixed parameters, "
+                                              "by name, in their registry units"}),
     }
 
 
@@ -157,8 +160,12 @@ class LubricationAccuracy(Study):
         Output("shear_relative_error", "1", "relative error of Y11A",
                "asymptote over exact jeffrey-onishi Y11A, minus one; NaN where the asymptote "
                "is no longer positive (far beyond its declared range: no resistance)"),
-        Output("squeeze_resistance", "1", "squeeze resistance X11A of the model"),
-        Output("shear_resistance", "1", "shear resistance Y11A of the model"),
+        Output("squeeze_resistance", "1", "squeeze resistance X11A of the model",
+               "the model's resistance to the pair's approach along the line of centres, "
+               "scaled by 6 pi mu a1, at each gap and size ratio"),
+        Output("shear_resistance", "1", "shear resistance Y11A of the model",
+               "the model's resistance to the pair's relative motion across the line of "
+               "centres, scaled by 6 pi mu a1, at each gap and size ratio"),
         Output("exact_squeeze_resistance", "1", "exact squeeze resistance X11A",
                "jeffrey-onishi with reference_terms terms"),
         Output("exact_shear_resistance", "1", "exact shear resistance Y11A",
@@ -283,7 +290,9 @@ class ResistanceWorkPrecision(Study):
         Output("reference_error_estimate", "1", "largest relative convergence estimate of "
                "the reference over the gaps", "the reference's own error: the floor below which "
                "max_relative_error is not resolved"),
-        Output("max_error_estimate", "1", "largest relative convergence estimate over the gaps"),
+        Output("max_error_estimate", "1", "largest relative convergence estimate over the gaps",
+               "the truncated series' own estimate of its error over its value, largest over "
+               "the gaps: what the series would report without a reference"),
         _WALL,
         Output("setup_time", "s", "time to compute the coefficients from scratch",
                "one-off cost per process of the recurrence for this many terms (a timing, "
@@ -654,14 +663,19 @@ class ForceBalance(Study):
         Output("lubrication_force_across", "N", "lubrication force across the line of centres",
                "(6.26)"),
         Output("electrostatic_force", "N", "double-layer repulsion", "(6.27), (6.28)"),
-        Output("electrostatic_to_lubrication", "1", "repulsion over lubrication force along"),
+        Output("electrostatic_to_lubrication", "1", "repulsion over lubrication force along",
+               "electrostatic_force (6.27), (6.28) over lubrication_force_along (6.22) at each "
+               "gap: where it is small, the double layer does not matter"),
         Output("stokes_drag", "N", "Stokes drag at the relative velocity", "(6.20)"),
         Output("peclet_number", "1", "Peclet number", "(6.18)"),
         Output("reynolds_number", "1", "particle Reynolds number", "(6.19)"),
         Output("negligible_gap", "m", "gap beyond which the repulsion is negligible",
                "4.5 Debye lengths (6.2.1 C)"),
         Output("crossover_gap", "m", "gap beyond which the repulsion is below "
-               "negligible_fraction of the lubrication force along"),
+               "negligible_fraction of the lubrication force along",
+               "the surface gap where electrostatic_to_lubrication falls to "
+               "negligible_fraction, for the given radius, Debye length, surface potential, "
+               "relative velocity and viscosity (0: below it at every gap)"),
     )
     default_outputs = tuple(o.name for o in outputs)
     plots = {"forces": "solderpaste.plot.hydrodynamics:plot_force_balance"}

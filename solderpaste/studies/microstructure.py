@@ -33,7 +33,7 @@ from solderpaste.core.parameters import Parameter
 from solderpaste.core.random import DEFAULT_SEEDING
 from solderpaste.core.study import ModelSlot, Output, Study
 from solderpaste.studies.packing import (_BOUNDARY, _MAX_SWEEPS, _RHO0, _SEEDS, _SHAPE, _TOL,
-                                         AXES, _attrs_of, _model_attrs, _settings,
+                                         AXES, _model_attrs, _settings,
                                          check_packing_size, convergence_verdict,
                                          joined_advice, pack_point, warn_starts,
                                          warn_unconverged, warn_undefined)
@@ -181,7 +181,7 @@ _RELAX_SLOT = ModelSlot("relaxation", swept_dimensions=False,
                         description="the relaxation algorithm")
 
 
-def _o(name, units, long_name, description=""):
+def _o(name, units, long_name, description):
     return Output(name, units, long_name, description)
 
 
@@ -488,8 +488,12 @@ class MicrostructureStudy(Study):
     )
     sweepable = frozenset({"neighbour_threshold"})
     outputs = (
-        _o("radius", "m", "particle radius"),
-        _o("centre", "m", "particle centre in the paste"),
+        _o("radius", "m", "particle radius",
+           "of each particle of the first packing (first powder, seed 0); the dispersal "
+           "keeps the radii"),
+        _o("centre", "m", "particle centre in the paste",
+           "of each particle of the first paste: the packing's centres moved apart by the "
+           "separation factor (5.24)-(5.28)"),
         _o("box", "m", "box of the paste", "the packing's box times the separation factor"),
         _o("neighbour_number", "1", "neighbour number of each particle",
            "neighbours closer than pair_threshold (5.4.2 A)"),
@@ -603,7 +607,7 @@ class MicrostructureStudy(Study):
         data: dict[str, Any] = {}
 
         def put(name, dims, value):
-            data[name] = (dims, value, _attrs_of(self.output(name)))
+            data[name] = (dims, value, self.output(name).attrs())
 
         first = results[0]
         # the packing's state (the paste has its radii, boundary and number of particles);
@@ -801,8 +805,12 @@ class PowderViscosity(Study):
     outputs = (
         _o("packing_density", "1", "packing density of each packing", "(5.22)"),
         _o("converged", "1", "whether the packing converged", "1 if it met its tolerance"),
-        _o("radius_relative_std", "1", "relative standard deviation of the radii", ""),
-        _o("mean_packing_density", "1", "mean packing density over the used seeds", ""),
+        _o("radius_relative_std", "1", "relative standard deviation of the radii",
+           "standard deviation over the mean of the packed radii, averaged over the seeds: "
+           "how wide the powder is"),
+        _o("mean_packing_density", "1", "mean packing density over the used seeds",
+           "the powder's packing density rho (5.22): the mean over the packings the "
+           "unconverged setting keeps; each model's phi_m is taken from it"),
         _o("packing_density_standard_error", "1", "standard error of the packing density",
            "over the used seeds"),
         _o("max_solid_fraction", "1", "maximum solid fraction of the model from the packing",
@@ -814,7 +822,8 @@ class PowderViscosity(Study):
            "numerator powder over denominator powder at compare_phi (Table 6.1)"),
         _o("viscosity_ratio_error", "1", "uncertainty of the viscosity ratio",
            "relative errors in quadrature"),
-        _o("wall_time", "s", "wall-clock time of each packing", ""),
+        _o("wall_time", "s", "wall-clock time of each packing",
+           "what each packing cost to generate and relax"),
     )
     default_outputs = tuple(o.name for o in outputs)
     plots = {
@@ -860,7 +869,7 @@ class PowderViscosity(Study):
 
         def put(name, dims, value):
             if scene.wants(name):
-                data[name] = (dims, value(), _attrs_of(self.output(name)))
+                data[name] = (dims, value(), self.output(name).attrs())
 
         pd = ("distribution", "seed")
         put("packing_density", pd, lambda: packs["packing_density"])
@@ -958,21 +967,33 @@ class PowderDesign(Study):
                   high=10 ** 5),
     )
     outputs = (
-        _o("fraction_outside", "1", "number fraction outside the diameter window", ""),
-        _o("mean_packing_density", "1", "mean packing density over the used seeds", ""),
-        _o("packing_density_standard_error", "1", "standard error of the packing density", ""),
-        _o("relative_viscosity", "1", "relative viscosity at target_phi", ""),
+        _o("fraction_outside", "1", "number fraction outside the diameter window",
+           "the share of the powder's particles whose diameter is below or above the "
+           "window (1 - the fraction within it)"),
+        _o("mean_packing_density", "1", "mean packing density over the used seeds",
+           "the powder's packing density rho (5.22): the mean over the packings the "
+           "unconverged setting keeps"),
+        _o("packing_density_standard_error", "1", "standard error of the packing density",
+           "of mean_packing_density, over the used seeds"),
+        _o("relative_viscosity", "1", "relative viscosity at target_phi",
+           "eta_s/eta_0 of a paste of the powder at target_phi, the model taking its phi_m "
+           "from mean_packing_density"),
         _o("relative_viscosity_error", "1", "uncertainty of the relative viscosity",
            "from the standard error of the packing density"),
         _o("size_density", "1/m", "number density of the diameter", "Figure 6.10"),
         _o("design_packing_density", "1", "packing density of the mixture", "mean over seeds"),
-        _o("design_viscosity", "1", "relative viscosity of the mixture at target_phi", ""),
-        _o("design_viscosity_error", "1", "uncertainty of the mixture's viscosity", ""),
+        _o("design_viscosity", "1", "relative viscosity of the mixture at target_phi",
+           "eta_s/eta_0 of the two-powder mixture of each size ratio and large fraction "
+           "(Figure 6.10), phi_m from its mean packing density; NaN where the large powder "
+           "does not fit the window"),
+        _o("design_viscosity_error", "1", "uncertainty of the mixture's viscosity",
+           "propagated from the standard error of the mixture's packing density"),
         _o("design_fraction_outside", "1", "number fraction of the mixture outside the window",
-           ""),
+           "the share of the mixture's particles whose diameter is outside the window"),
         _o("indistinguishable", "1", "whether the mixture is within the packing noise of the "
            "best", "1 if its viscosity is within twice the best's error of the best"),
-        _o("design_converged", "1", "fraction of the mixture's packings that converged", ""),
+        _o("design_converged", "1", "fraction of the mixture's packings that converged",
+           "of its seeds, the share that met the relaxation tolerance"),
         _o("wall_time", "s", "wall-clock time of the packings", "summed over the packings "
            "the asked outputs need"),
     )
@@ -1084,7 +1105,7 @@ class PowderDesign(Study):
 
         def put(name, dims, value):
             if scene.wants(name):
-                data[name] = (dims, value, _attrs_of(self.output(name)))
+                data[name] = (dims, value, self.output(name).attrs())
 
         put("fraction_outside", ("distribution",), outside[:m])
         put("mean_packing_density", ("distribution",), rho_mean[:m])

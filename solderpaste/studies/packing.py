@@ -411,11 +411,6 @@ def _model(scene: Scene, kind: str, study: Study) -> tuple[str, dict[str, Any]]:
         "packing-sweep.")
 
 
-def _attrs_of(var: Output, **extra) -> dict[str, Any]:
-    return {"units": var.units, "long_name": var.long_name, "description": var.description,
-            **extra}
-
-
 def _model_attrs(scene: Scene) -> dict[str, Any]:
     out = {}
     for kind in ("distribution", "relaxation"):
@@ -462,7 +457,8 @@ class PackingStudy(Study):
         _o("wall_density", "1", "packing density against the distance from the nearest wall",
            "exact particle volume in shells between boxes profile_layer apart"),
         _O_Z,
-        _o("particle_contacts", "1", "contact number of each particle", ""),
+        _o("particle_contacts", "1", "contact number of each particle",
+           "neighbours of the particle within a gap of contact_gap radii (5.4.1 B)"),
         _o("contact_counted", "1", "whether the particle counts in the contact statistics",
            "1 away from the walls (contact_wall_margin radii), 0 near them"),
         _O_FREQ, _O_RBYZ,
@@ -475,15 +471,20 @@ class PackingStudy(Study):
         _o("octant_count", "1", "particles in each octant of the central region", "5.3.4"),
         _o("mean_relative_overlap", "1", "mean relative overlap met by the sweep",
            "summed relative overlap over 6N (Appendix 1 check)"),
-        _o("max_relative_overlap", "1", "largest relative overlap met by the sweep", ""),
+        _o("max_relative_overlap", "1", "largest relative overlap met by the sweep",
+           "the largest (r_i + r_j - l_ij)/r_i of the overlapping neighbours the sweep met "
+           "(5.3.2 A)"),
         _o("overlap_count", "1", "overlaps met by the sweep",
            "overlapping neighbours met, each pair from both sides"),
-        _o("box_size", "m", "box size after the sweep", ""),
+        _o("box_size", "m", "box size after the sweep",
+           "the box lengths L, W, H at the end of each sweep: how the box shrinks as the "
+           "packing densifies"),
         _o("sweep_packing_density", "1", "packing density after the sweep, sampled radii",
            "(5.22) with the radii as sampled: the box's history, so its last value is "
            "powder_packing_density's, not packing_density's (which has the radii 'grow' "
            "enlarged)"),
-        _o("elapsed_time", "s", "time since the relaxation started", ""),
+        _o("elapsed_time", "s", "time since the relaxation started",
+           "wall-clock time at the end of each sweep"),
         _O_WALL, _O_ERR, _O_SWEEPS, _O_CONV,
     )
     default_outputs = (
@@ -528,7 +529,7 @@ class PackingStudy(Study):
 
         def put(name, dims, value, **extra):
             if scene.wants(name):
-                data[name] = (dims, value, _attrs_of(o(name), **extra))
+                data[name] = (dims, value, o(name).attrs(**extra))
 
         put("radius", ("particle",), state.radii)
         put("powder_radius", ("particle",), res["sampled"])
@@ -561,9 +562,13 @@ class PackingStudy(Study):
                                            classes=scene.parameters["size_classes"])
             put("size_frequency", ("size_class",), counts.astype(np.int64))
             coords["size_class_lower"] = ("size_class", edges[:-1], {
-                "units": "m", "long_name": "lower radius of the size class"})
+                "units": "m", "long_name": "lower radius of the size class",
+                "description": "Appendix 1's classes of equal width from the smallest to the "
+                "largest sampled radius (Table 5.1)"})
             coords["size_class_upper"] = ("size_class", edges[1:], {
-                "units": "m", "long_name": "upper radius of the size class"})
+                "units": "m", "long_name": "upper radius of the size class",
+                "description": "Appendix 1's classes of equal width from the smallest to the "
+                "largest sampled radius (Table 5.1)"})
         iso = res.get("isotropy")
         if any(scene.wants(v) for v in ("isotropy_chi2", "isotropy_p_value", "octant_count")):
             put("isotropy_chi2", (), math.nan if iso is None else iso["chi2"],
@@ -585,7 +590,9 @@ class PackingStudy(Study):
             coords["sweep"] = ("sweep", np.arange(hist.sweeps), {
                 "units": "1", "long_name": "relaxation sweep"})
             coords["sweep_round"] = ("sweep", hist.round, {
-                "units": "1", "long_name": "round (outer iteration) of the sweep"})
+                "units": "1", "long_name": "round (outer iteration) of the sweep",
+                "description": "the relaxation algorithm's outer iteration the sweep belongs "
+                "to"})
         put("wall_time", (), res["wall_time"])
         put("final_mean_overlap", (), hist.final_mean_overlap, tolerance=hist.tolerance)
         put("sweeps", (), int(hist.sweeps))
@@ -746,12 +753,14 @@ class PackingSweep(Study):
                 from solderpaste.packing.statistics import contact_histogram
                 freq_rows.append((idx, contact_histogram(res["contacts"], res["counted"])))
         dims = ("distribution", *sweep_dims, "n_particles", "seed")
-        data = {v: (dims, arrays[v], _attrs_of(self.output(v))) for v in scalars}
+        data = {v: (dims, arrays[v], self.output(v).attrs()) for v in scalars}
         coords: dict[str, Any] = {
             "distribution": ("distribution", [c.label() for c in choices],
                              {"long_name": "powder"}),
             "distribution_name": ("distribution", [c.name for c in choices],
-                                  {"long_name": "registry name of the size distribution"}),
+                                  {"long_name": "registry name of the size distribution",
+                                   "description": "the plugin name the powder's size "
+                                   "distribution was loaded by"}),
             "n_particles": ("n_particles", np.asarray(n_values, dtype=np.int64),
                             {"units": "1", "long_name": "number of particles"}),
             "seed": ("seed", np.arange(n_seeds), {"units": "1", "long_name": "seed index"}),
@@ -767,7 +776,7 @@ class PackingSweep(Study):
                 freq[idx] = 0.0
                 freq[idx][..., :row.size] = row
             data["contact_frequency"] = ((*dims, "contacts"), freq,
-                                         _attrs_of(self.output("contact_frequency")))
+                                         self.output("contact_frequency").attrs())
             coords["contacts"] = ("contacts", np.arange(k), {"units": "1",
                                                              "long_name": "contact number"})
         ds = xr.Dataset(data, coords=coords)
@@ -970,7 +979,9 @@ class PackingConvergence(Study):
     sweepable = frozenset({"n_particles", "tolerance"})
     outputs = (
         _O_RHO, _O_Z, _O_WALL,
-        _o("relaxation_time", "s", "wall-clock time of the relaxation alone", ""),
+        _o("relaxation_time", "s", "wall-clock time of the relaxation alone",
+           "the time the relaxation algorithm itself ran, as its history records it "
+           "(wall_time adds the rest of the packing)"),
         _O_SWEEPS, _O_ERR, _O_CONV,
         density_tolerance_error_output("N and seed"),
         _o("contact_number_tolerance_error", "1", "contact number error from the tolerance",
@@ -984,7 +995,8 @@ class PackingConvergence(Study):
         _o("contact_number_reference_exponent", "1",
            "exponent p of the contact number's limit fit", "as density_reference_exponent"),
         _o("density_standard_error", "1", "standard error of the packing density over seeds",
-           ""),
+           "sample standard deviation of rho over the seeds over sqrt(seeds), at each N and "
+           "tolerance (NaN with one seed)"),
         _o("density_number_error", "1", "packing density difference from the largest N",
            "|mean over seeds of rho - that at the largest n_particles| (finite-size effect); "
            "0 at the largest N by construction, uncertain by the density_standard_error of "
@@ -1041,7 +1053,7 @@ class PackingConvergence(Study):
         data: dict[str, Any] = {}
         for key in keys:
             if scene.wants(key):
-                data[key] = (dims, arr[key], _attrs_of(self.output(key)))
+                data[key] = (dims, arr[key], self.output(key).attrs())
         for values, stem in ((rho, "density"), (z, "contact_number")):
             names = [f"{stem}_tolerance_error", f"{stem}_reference",
                      f"{stem}_reference_uncertainty", f"{stem}_reference_exponent"]
@@ -1052,18 +1064,18 @@ class PackingConvergence(Study):
                                                 ("n_particles",), ("n_particles",)),
                                         (np.abs(values - ref[:, None, :]), ref, unc, power)):
                 if scene.wants(name):
-                    data[name] = (dim, value, _attrs_of(self.output(name)))
+                    data[name] = (dim, value, self.output(name).attrs())
         if scene.wants("density_standard_error"):
             se = (np.std(rho, axis=2, ddof=1) / math.sqrt(n_seeds) if n_seeds > 1
                   else np.full(shape[:2], np.nan))
             data["density_standard_error"] = (("n_particles", "tolerance"), se,
-                                              _attrs_of(self.output("density_standard_error")))
+                                              self.output("density_standard_error").attrs())
         if scene.wants("density_number_error"):
             mean = rho.mean(axis=2)
             largest = int(np.argmax(n_values))  # the scene's order, not necessarily rising
             data["density_number_error"] = (("n_particles", "tolerance"),
                                             np.abs(mean - mean[largest:largest + 1, :]),
-                                            _attrs_of(self.output("density_number_error")))
+                                            self.output("density_number_error").attrs())
         coords = {
             "n_particles": ("n_particles", np.asarray(n_values, dtype=np.int64),
                             {"units": "1", "long_name": "number of particles"}),

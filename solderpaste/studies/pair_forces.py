@@ -309,11 +309,6 @@ def _model(scene: Scene, kind: str) -> tuple[str, dict[str, Any]]:
     return choice.name, dict(choice.params)
 
 
-def _attrs(out: Output, **extra) -> dict[str, Any]:
-    return {"units": out.units, "long_name": out.long_name, "description": out.description,
-            **extra}
-
-
 class PairForcesStudy(Study):
     """Lubrication forces over simulated pastes of several powders at one solid fraction.
 
@@ -388,11 +383,18 @@ class PairForcesStudy(Study):
         _o("mean_force_across", "N", "mean magnitude of the force across the line of centres",
            "mean 6 pi mu a1 |U_perp| Y11A over the particle pairs whose two forces are "
            "defined"),
-        _o("relative_force_along", "1", "mean |F_par| over 6 pi mu shear_rate a_mean^2", ""),
-        _o("relative_force_across", "1", "mean |F_perp| over 6 pi mu shear_rate a_mean^2", ""),
-        _o("mean_gap", "m", "mean surface gap of the particle pairs", ""),
+        _o("relative_force_along", "1", "mean |F_par| over 6 pi mu shear_rate a_mean^2",
+           "mean_force_along made dimensionless by the Stokes drag scale of a mean particle "
+           "(mu the liquid's viscosity, a_mean mean_radius): comparable between pastes"),
+        _o("relative_force_across", "1", "mean |F_perp| over 6 pi mu shear_rate a_mean^2",
+           "mean_force_across made dimensionless by the Stokes drag scale of a mean particle "
+           "(mu the liquid's viscosity, a_mean mean_radius)"),
+        _o("mean_gap", "m", "mean surface gap of the particle pairs",
+           "mean distance delta between the surfaces of the neighbour particle pairs (wall "
+           "pairs left out)"),
         _o("mean_scaled_gap", "1", "mean scaled gap 2 delta/(a1 + a2) of the particle pairs",
-           ""),
+           "the surface gap over the mean radius of the two particles, the xi of the "
+           "resistance functions, averaged over the neighbour particle pairs"),
         _o("below_floor_count", "1", "pairs closer than the model's min_gap",
            "particle and wall pairs; their forces are NaN unless the model clamps them"),
         _o("nan_force_count", "1", "particle pairs without a force from the model",
@@ -415,29 +417,51 @@ class PairForcesStudy(Study):
            "delta/a < 0.1 for the near-contact parallel form of 'sphere-wall'"),
         _o("packing_density", "1", "packing density of the dry packing", "(5.22)"),
         _o("solid_fraction_achieved", "1", "solid fraction of the paste", "after dispersal"),
-        _o("radius_relative_std", "1", "relative standard deviation of the radii", ""),
-        _o("mean_radius", "m", "mean radius of the sampled particles", ""),
+        _o("radius_relative_std", "1", "relative standard deviation of the radii",
+           "standard deviation over the mean of the packed particles' radii: how wide the "
+           "powder sampled is"),
+        _o("mean_radius", "m", "mean radius of the sampled particles",
+           "a_mean: the scale of size_class_edges and of the relative forces"),
         _o("class_pair_ends", "1", "pair ends in each size class",
            "each particle pair counts for each of its particles (wall pairs do not count)"),
-        _o("class_mean_force_along", "N", "mean |F_par| per size class", ""),
-        _o("class_mean_force_across", "N", "mean |F_perp| per size class", ""),
-        _o("class_mean_gap", "m", "mean surface gap per size class", ""),
-        _o("class_force_along_quantile", "N", "quantiles of |F_par| per size class", ""),
-        _o("class_force_across_quantile", "N", "quantiles of |F_perp| per size class", ""),
-        _o("class_gap_quantile", "m", "quantiles of the surface gap per size class", ""),
-        _o("gap", "m", "surface gap of the pair", ""),
-        _o("scaled_gap", "1", "scaled gap 2 delta/(a1 + a2) of the pair", ""),
+        _o("class_mean_force_along", "N", "mean |F_par| per size class",
+           "mean magnitude of the force along the line of centres over the pair ends whose "
+           "particle's radius is in the class (pairs with an undefined force left out)"),
+        _o("class_mean_force_across", "N", "mean |F_perp| per size class",
+           "mean force across the line of centres over the pair ends whose particle's radius "
+           "is in the class (pairs with an undefined force left out)"),
+        _o("class_mean_gap", "m", "mean surface gap per size class",
+           "mean surface gap over the pair ends whose particle's radius is in the class"),
+        _o("class_force_along_quantile", "N", "quantiles of |F_par| per size class",
+           "the quantile levels of the quantile coordinate of |F_par| over the pair ends in "
+           "the class; NaN for an empty class"),
+        _o("class_force_across_quantile", "N", "quantiles of |F_perp| per size class",
+           "the quantile levels of the quantile coordinate of |F_perp| over the pair ends in "
+           "the class; NaN for an empty class"),
+        _o("class_gap_quantile", "m", "quantiles of the surface gap per size class",
+           "the quantile levels of the quantile coordinate of the surface gap over the pair "
+           "ends in the class; NaN for an empty class"),
+        _o("gap", "m", "surface gap of the pair",
+           "delta: centre distance less the two radii (for a wall pair: distance to the wall "
+           "less the radius); pairs of the seed pair_seed"),
+        _o("scaled_gap", "1", "scaled gap 2 delta/(a1 + a2) of the pair",
+           "the xi the resistance model is evaluated at (delta/a for a wall pair)"),
         _o("normal_velocity", "m/s", "approach velocity of first towards second",
            "affine shear, along the line of centres"),
-        _o("tangential_speed", "m/s", "relative speed across the line of centres", ""),
+        _o("tangential_speed", "m/s", "relative speed across the line of centres",
+           "|U_perp| of the affine shear: the part of the relative velocity normal to the line "
+           "of centres"),
         _o("force_along", "N", "force on first along the line of centres",
            "6 pi mu a1 U_par X11A, positive pushing first away from second"),
         _o("force_across", "N", "magnitude of the force on first across the line of centres",
            "6 pi mu a1 |U_perp| Y11A, against U_perp"),
-        _o("radius_first", "m", "radius of the first particle of the pair", ""),
+        _o("radius_first", "m", "radius of the first particle of the pair",
+           "a1 of the pair as stored (the model may be given the pair turned round)"),
         _o("radius_second", "m", "radius of the second particle of the pair",
            "inf for a wall"),
-        _o("below_floor", "1", "whether the pair is closer than the model's min_gap", ""),
+        _o("below_floor", "1", "whether the pair is closer than the model's min_gap",
+           "1: scaled_gap below the resistance model's min_gap (its forces NaN unless the "
+           "model clamps them), 0: not"),
         _o("wall_time", "s", "wall-clock time of the paste", "packing, and the dispersal, "
            "pairs, forces and statistics where the asked outputs need them"),
     )
@@ -497,28 +521,34 @@ class PairForcesStudy(Study):
         for v in _SCALARS + (_WALL_SCALARS if with_walls else ()):
             if scene.wants(v):
                 arr = np.array([r[v] for r in results]).reshape(nd, n_seeds)
-                data[v] = (dims, arr, _attrs(self.output(v)))
+                data[v] = (dims, arr, self.output(v).attrs())
         for v in _PER_CLASS:
             if scene.wants(v):
                 arr = np.array([r[v] for r in results])
                 shape = (nd, n_seeds, nk) + ((nq,) if v.endswith("quantile") else ())
                 vdims = dims + ("size_class",) + (("quantile",) if v.endswith("quantile")
                                                    else ())
-                data[v] = (vdims, arr.reshape(shape), _attrs(self.output(v)))
+                data[v] = (vdims, arr.reshape(shape), self.output(v).attrs())
         coords: dict[str, Any] = {
             "distribution": ("distribution", [c.label() for c in choices],
                              {"long_name": "powder"}),
             "distribution_name": ("distribution", [c.name for c in choices],
-                                  {"long_name": "registry name of the size distribution"}),
+                                  {"long_name": "registry name of the size distribution",
+                                   "description": "the plugin name the powder's size "
+                                   "distribution was loaded by (distribution_models: its "
+                                   "parameters)"}),
             "seed": ("seed", np.arange(n_seeds), {"units": "1", "long_name": "seed index"}),
         }
         if any(v in data for v in _PER_CLASS):
             coords["size_class"] = ("size_class", np.arange(nk), {
                 "units": "1", "long_name": "size class"})
             coords["size_class_lower"] = ("size_class", edges[:-1], {
-                "units": "1", "long_name": "lower radius of the size class over the mean"})
+                "units": "1", "long_name": "lower radius of the size class over the mean",
+                "description": "size_class_edges: a particle is in the class when lower <= "
+                "radius/mean_radius < upper"})
             coords["size_class_upper"] = ("size_class", edges[1:], {
-                "units": "1", "long_name": "upper radius of the size class over the mean"})
+                "units": "1", "long_name": "upper radius of the size class over the mean",
+                "description": "size_class_edges: the class excludes its upper edge"})
             coords["quantile"] = ("quantile", np.asarray(settings["quantiles"], dtype=float), {
                 "units": "1", "long_name": "quantile"})
         kept = [(ci, r["pairs"]) for ci, r in enumerate(results[i * n_seeds + keep]
@@ -532,18 +562,25 @@ class PairForcesStudy(Study):
                         extra = {"flag_values": np.array([0, 1], dtype=np.int8),
                                  "flag_meanings": "above_floor below_floor"}
                     data[v] = (("pair",), np.concatenate([pr[v] for _, pr in kept]),
-                               _attrs(self.output(v), **extra))
+                               self.output(v).attrs(**extra))
             first = np.concatenate([pr["first"] for _, pr in kept])
             coords["pair"] = ("pair", np.arange(first.size), {"units": "1",
                                                                "long_name": "pair index"})
             coords["first"] = ("pair", first, {"units": "1", "long_name": "index of the first "
-                                               "particle of the pair"})
+                                               "particle of the pair",
+                                               "description": "the particle's index in its "
+                                               "paste (of the seed pair_seed)"})
             coords["second"] = ("pair", np.concatenate([pr["second"] for _, pr in kept]), {
                 "units": "1", "long_name": "index of the second particle of the pair "
-                "(-1 ... -6: the walls x = 0, L, y = 0, W, z = 0, H)"})
+                "(-1 ... -6: the walls x = 0, L, y = 0, W, z = 0, H)",
+                "description": "the particle's index in its paste, above first; a negative "
+                "code names the wall of a sphere-wall pair"})
             coords["pair_powder"] = ("pair", np.concatenate(
                 [np.full(pr["first"].size, choices[ci].label(), dtype=object)
-                 for ci, pr in kept]).astype(str), {"long_name": "powder of the pair"})
+                 for ci, pr in kept]).astype(str), {"long_name": "powder of the pair",
+                                                    "description": "the label of the powder "
+                                                    "(distribution) whose paste the pair is "
+                                                    "of"})
         ds = xr.Dataset(data, coords=coords)
         res_choice = scene.models["resistance"][0]
         ds.attrs.update({

@@ -125,7 +125,9 @@ class RelaxationComparison(Study):
            "1 if its stopping rule was met, 0 if max_sweeps stopped it"),
         density_tolerance_error_output("powder, algorithm and seed"),
         *density_reference_outputs("powder, algorithm and seed"),
-        _o("density_mean", "1", "packing density, mean over seeds", ""),
+        _o("density_mean", "1", "packing density, mean over seeds",
+           "rho (5.22) of each powder, algorithm and tolerance, averaged over every seed "
+           "(converged or not)"),
         _o("density_std", "1", "packing density, standard deviation over seeds",
            "sample standard deviation (ddof 1); NaN for one seed"),
     )
@@ -182,8 +184,7 @@ class RelaxationComparison(Study):
         dims = ("distribution", "algorithm", "tolerance", "seed")
 
         def attrs(name):
-            o = self.output(name)
-            return {"units": o.units, "long_name": o.long_name, "description": o.description}
+            return self.output(name).attrs()
 
         data: dict[str, Any] = {k: (dims, arr[k], attrs(k)) for k in _SCALARS
                                 if scene.wants(k)}
@@ -208,7 +209,9 @@ class RelaxationComparison(Study):
             "algorithm": ("algorithm", [c.label() for c in relaxes],
                           {"long_name": "relaxation algorithm"}),
             "algorithm_name": ("algorithm", [c.name for c in relaxes],
-                               {"long_name": "registry name of the relaxation algorithm"}),
+                               {"long_name": "registry name of the relaxation algorithm",
+                                "description": "the plugin name the algorithm was loaded by "
+                                "(relaxation_models: its parameters)"}),
             "tolerance": ("tolerance", np.asarray(tolerances, dtype=float),
                           {"units": "1", "long_name": "overlap tolerance"}),
             "seed": ("seed", np.arange(n_seeds), {"units": "1", "long_name": "seed index"}),

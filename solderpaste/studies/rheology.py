@@ -22,10 +22,6 @@ _WALL = Output("wall_time", "s", "wall-clock time of the computation",
                "what the computation cost, for error against run time")
 
 
-def _attrs(out: Output) -> dict[str, str]:
-    return {"units": out.units, "long_name": out.long_name, "description": out.description}
-
-
 def _model_entries(choices) -> list[tuple[str, str, dict[str, Any]]]:
     """One ``(label, name, parameters)`` per model and swept-parameter point: the ``model``
     dimension (swept parameters are spelled out in the label)."""
@@ -47,9 +43,12 @@ def _model_coords(entries) -> dict[str, Any]:
     return {
         "model": ("model", [e[0] for e in entries], {"long_name": "flow curve"}),
         "model_name": ("model", [e[1] for e in entries],
-                       {"long_name": "registry name of the flow curve"}),
+                       {"long_name": "registry name of the flow curve",
+                        "description": "the plugin name the flow curve was loaded by"}),
         "model_parameters": ("model", [json.dumps(e[2], sort_keys=True) for e in entries],
-                             {"long_name": "flow-curve parameters (JSON)"}),
+                             {"long_name": "flow-curve parameters (JSON)",
+                              "description": "the parameters the flow curve was evaluated "
+                              "with, by name, in their registry units"}),
     }
 
 
@@ -258,24 +257,24 @@ class OscillatoryShear(Study):
                 continue
             if name == "wall_time":
                 data_vars[name] = ("experiment", np.array([r[name] for r in results]),
-                                   _attrs(_OSC[name]))
+                                   _OSC[name].attrs())
                 continue
             dims = ("experiment", "modulus") if name in _POWER else ("experiment", "frequency")
-            data_vars[name] = (dims, np.stack([r[name] for r in results]), _attrs(_OSC[name]))
+            data_vars[name] = (dims, np.stack([r[name] for r in results]), _OSC[name].attrs())
         if "wall_time" not in data_vars:
             data_vars["wall_time"] = ("experiment", np.array([r["wall_time"] for r in results]),
-                                      _attrs(_WALL))
+                                      _WALL.attrs())
         if data == "thesis-4.1.4":
             quoted = source["quoted_complex_viscosity_modulus"].values
             computed = np.stack([r["complex_viscosity_modulus"] for r in results])
             if scene.wants("quoted_complex_viscosity_modulus"):
                 data_vars["quoted_complex_viscosity_modulus"] = (
                     ("experiment", "frequency"), quoted,
-                    _attrs(_OSC["quoted_complex_viscosity_modulus"]))
+                    _OSC["quoted_complex_viscosity_modulus"].attrs())
             if scene.wants("complex_viscosity_discrepancy"):
                 data_vars["complex_viscosity_discrepancy"] = (
                     ("experiment", "frequency"), (computed - quoted) / quoted,
-                    _attrs(_OSC["complex_viscosity_discrepancy"]))
+                    _OSC["complex_viscosity_discrepancy"].attrs())
         coords: dict[str, Any] = {
             "experiment": ("experiment", experiments,
                            {"long_name": "experiment (thesis Table 4.1)" if data != "scene"
@@ -283,7 +282,9 @@ class OscillatoryShear(Study):
             "frequency": ("frequency", np.asarray(f, dtype=float),
                           {"units": "Hz", "long_name": "oscillation frequency"}),
             "angular_frequency": ("frequency", 2.0 * math.pi * np.asarray(f, dtype=float),
-                                  {"units": "rad/s", "long_name": "angular frequency 2 pi f"}),
+                                  {"units": "rad/s", "long_name": "angular frequency 2 pi f",
+                                   "description": "omega of (3.10)-(3.17): the moduli over "
+                                   "omega give the dynamic viscosities"}),
         }
         if any(name in data_vars for name in _POWER):
             coords["modulus"] = ("modulus", ["storage", "loss"],
@@ -291,7 +292,9 @@ class OscillatoryShear(Study):
         if amplitude[0] is not None:
             coords["stress_amplitude"] = ("experiment", np.asarray(amplitude, dtype=float),
                                           {"units": "Pa",
-                                           "long_name": "controlled shear stress amplitude"})
+                                           "long_name": "controlled shear stress amplitude",
+                                           "description": "tau_0 of the stress-controlled "
+                                           "experiment: the strain amplitude is tau_0/|G*|"})
         ds = xr.Dataset(data_vars, coords=coords)
         ds.attrs["data"] = data
         if "residual_dof" in results[0]:
@@ -448,7 +451,7 @@ class SuperposedShear(Study):
                                            stack["mean_stress"] / g0[None, :, None], np.nan),
             }
         values = {**stack, **derived, "steady_stress": steady, "steady_viscosity": steady_eta}
-        data_vars = {name: (dims, values[name], _attrs(out)) for name, out in _SUP.items()
+        data_vars = {name: (dims, values[name], out.attrs()) for name, out in _SUP.items()
                      if scene.wants(name) or name == "wall_time"}
         coords = _model_coords(entries)
         coords["steady_rate"] = ("steady_rate", g0, {"units": "1/s",
@@ -457,7 +460,8 @@ class SuperposedShear(Study):
             coords["strain_amplitude"] = ("strain_amplitude", strain, {
                 "units": "1", "long_name": "amplitude of the oscillatory strain"})
             coords["rate_amplitude"] = ("strain_amplitude", ga, {
-                "units": "1/s", "long_name": "amplitude of the oscillatory shear rate"})
+                "units": "1/s", "long_name": "amplitude of the oscillatory shear rate",
+                "description": "gamma_dot_a = 2 pi f gamma_0 of each strain amplitude gamma_0"})
         else:
             coords["rate_amplitude"] = ("rate_amplitude", ga, {
                 "units": "1/s", "long_name": "amplitude of the oscillatory shear rate"})
@@ -532,11 +536,14 @@ class SuperposedShearWorkPrecision(Study):
                "difference from the rule of half the order"),
         Output("gauss_legendre_wall_time", "s", "Gauss-Legendre: wall-clock time",
                "best of repeats"),
-        Output("gauss_legendre_evaluations", "1", "Gauss-Legendre: flow-curve evaluations"),
+        Output("gauss_legendre_evaluations", "1", "Gauss-Legendre: flow-curve evaluations",
+               "points the flow curve was evaluated at, by the rule and by its half-order "
+               "check, over every smooth piece: the cost in calls"),
         Output("quad_error", "Pa", "QUADPACK quad: absolute error", "against the reference"),
         Output("quad_error_estimate", "Pa", "QUADPACK quad: error estimate", "QUADPACK's own"),
         Output("quad_wall_time", "s", "QUADPACK quad: wall-clock time", "best of repeats"),
-        Output("quad_evaluations", "1", "QUADPACK quad: flow-curve evaluations"),
+        Output("quad_evaluations", "1", "QUADPACK quad: flow-curve evaluations",
+               "QUADPACK's neval summed over the smooth pieces: the cost in calls"),
         Output("reference_mean_stress", "Pa", "reference mean superposed stress",
                "quad at tolerance 1e-13"),
         _WALL,
@@ -566,9 +573,9 @@ class SuperposedShearWorkPrecision(Study):
             arr = np.stack([np.asarray(r[name], dtype=float) for r in results])
             dim = ("order",) if name.startswith("gauss") else (
                 ("tolerance",) if name.startswith("quad") else ())
-            data_vars[name] = (("model", *dim), arr, _attrs(outs[name]))
+            data_vars[name] = (("model", *dim), arr, outs[name].attrs())
         data_vars["wall_time"] = ("model", np.array([r["total"] for r in results]),
-                                  _attrs(_WALL))
+                                  _WALL.attrs())
         coords = _model_coords(entries)
         coords["order"] = ("order", np.asarray(orders, dtype=np.int64),
                            {"units": "1", "long_name": "Gauss-Legendre nodes per smooth piece"})
@@ -794,7 +801,9 @@ class FlowCurveFit(Study):
         Output("parameters", "", "fitted parameters",
                "one variable per fitted parameter, named by it and in its units, with "
                "<name>_standard_error"),
-        Output("fitted_shear_stress", "Pa", "shear stress of the fitted flow curve"),
+        Output("fitted_shear_stress", "Pa", "shear stress of the fitted flow curve",
+               "the curve with the fitted parameters at each measured shear rate (NaN where "
+               "the fit failed)"),
         Output("residual", "1", "residual of the fit",
                "ln measured - ln fitted (residuals = 'log', units 1) or measured - fitted (Pa)"),
         Output("rms_residual", "1", "root-mean-square residual", "units as residual"),
@@ -878,23 +887,28 @@ class FlowCurveFit(Study):
                         k = r["parameters"].index(name)
                         est[i], err[i] = r["estimate"][k], r["standard_error"][k]
                 spec = specs[name]
-                data_vars[name] = ("model", est, {"units": spec.units or "1",
-                                                  "long_name": spec.description or name})
+                data_vars[name] = ("model", est, {
+                    "units": spec.units or "1", "long_name": spec.description or name,
+                    "description": f"least-squares estimate of the flow curve's {name} (NaN "
+                    "for a curve that has no such parameter, fixes it or failed to fit)"})
                 data_vars[name + "_standard_error"] = ("model", err, {
-                    "units": spec.units or "1", "long_name": f"standard error of {name}"})
+                    "units": spec.units or "1", "long_name": f"standard error of {name}",
+                    "description": "square root of the diagonal of the fit's covariance "
+                    "(scaled by the reduced chi-square unless absolute_sigma)"})
         if scene.wants("fitted_shear_stress"):
             data_vars["fitted_shear_stress"] = (("model", "observation"),
                                                 np.stack([r["fitted"] for r in results]),
-                                                _attrs(outs["fitted_shear_stress"]))
+                                                outs["fitted_shear_stress"].attrs())
         if scene.wants("residual"):
             data_vars["residual"] = (("model", "observation"),
                                      np.stack([r["residual"] for r in results]),
-                                     {**_attrs(outs["residual"]), "units": res_units})
+                                     outs["residual"].attrs(units=res_units))
         if scene.wants("rms_residual"):
             data_vars["rms_residual"] = ("model", np.array([r["rms"] for r in results]),
-                                         {**_attrs(outs["rms_residual"]), "units": res_units})
+                                         outs["rms_residual"].attrs(units=res_units))
         data_vars["measured_shear_stress"] = ("observation", stress, {
-            "units": "Pa", "long_name": "measured shear stress"})
+            "units": "Pa", "long_name": "measured shear stress",
+            "description": "the data fitted: one stress per measured shear rate"})
         data_vars["fit_success"] = ("model", np.array([r["success"] for r in results],
                                                       dtype=np.int8),
                                     {"units": "1", "long_name": "the optimiser converged (1)",
@@ -926,7 +940,9 @@ class FlowCurveFit(Study):
                            "determine"})
         data_vars["n_observations"] = ("model", np.array([r["n_observations"] for r in results],
                                                          dtype=np.int64),
-                                       {"units": "1", "long_name": "number of measurements m"})
+                                       {"units": "1", "long_name": "number of measurements m",
+                                        "description": "the (shear rate, stress) points the "
+                                        "curve was fitted to"})
         data_vars["degrees_of_freedom"] = (
             "model", np.array([r["degrees_of_freedom"] for r in results], dtype=np.int64),
             {"units": "1", "long_name": "residual degrees of freedom m - p",
@@ -948,18 +964,24 @@ class FlowCurveFit(Study):
                                "the same data mean anything"})
         data_vars["fit_warning"] = ("model", np.array([r["warning"] for r in results],
                                                       dtype=str),
-                                    {"long_name": "what the fit warned of (empty: nothing)"})
+                                    {"long_name": "what the fit warned of (empty: nothing)",
+                                     "description": "the fit's warnings (FitWarning), joined "
+                                     "by '; ', as they were said during the run"})
         data_vars["wall_time"] = ("model", np.array([r["wall_time"] for r in results]),
-                                  _attrs(_WALL))
+                                  _WALL.attrs())
         entries = [(label, c.name, c.params) for label, c in zip(labels, choices)]
         coords = _model_coords(entries)
         coords["model_parameters"][2]["long_name"] = (
             "flow-curve parameters given in the scene (JSON): starting values of the free "
             "ones, values of the fixed ones")
         coords["shear_rate"] = ("observation", rate, {"units": "1/s",
-                                                      "long_name": "measured shear rate"})
+                                                      "long_name": "measured shear rate",
+                                                      "description": "the data fitted: the "
+                                                      "shear rate of each measurement"})
         coords["free_parameters"] = ("model", [json.dumps(t[2]) for t in tasks],
-                                     {"long_name": "fitted parameters (JSON list)"})
+                                     {"long_name": "fitted parameters (JSON list)",
+                                      "description": "the parameters the fit varied; the "
+                                      "others keep their model_parameters value"})
         coords["parameter"] = ("parameter", names, {"long_name": "fitted parameter"})
         coords["parameter2"] = ("parameter2", list(names), {"long_name": "fitted parameter"})
         if sigma is not None:

@@ -37,8 +37,9 @@ _ONE_MOTION = dataclasses.replace(_MOTION, swept_dimensions=False,
                                   description="the squeegee motion law (single values)")
 
 _REGIME_ATTRS = {"flag_values": [-1, 0, 1, 2],
-                 "flag_meanings": "unknown always_forward instantaneous_stop backward",
-                 "description": "V_min regime of Figures 3.2, 3.3: sign of V0 - A omega"}
+                 "flag_meanings": "unknown always_forward instantaneous_stop backward"}
+#: The description of a velocity_regime output (with _REGIME_ATTRS).
+_REGIME_DESCRIPTION = "V_min regime of Figures 3.2, 3.3: sign of V0 - A omega"
 _WALL = Output("wall_time", "s", "wall-clock time of the computation",
                "what the computation cost, for error against run time")
 
@@ -203,7 +204,9 @@ class SqueegeeStroke(Study):
                "running maximum of the tip displacement (3.1.2, Figure 3.4)"),
         Output("paste_velocity", "m/s", "paste roll velocity",
                "the tip's velocity while they touch, else zero"),
-        Output("in_contact", "1", "tip in contact with the paste roll"),
+        Output("in_contact", "1", "tip in contact with the paste roll",
+               "1 while the tip pushes the paste roll (Figure 3.4), 0 while it is separated "
+               "from it"),
         Output("shear_strain", "1", "shear strain beneath the tip", "S/delta_h (3.18)"),
         Output("shear_rate", "1/s", "shear rate beneath the tip", "V/delta_h (3.19)"),
         Output("separation_time", "s", "instant of separation of tip and paste",
@@ -220,11 +223,17 @@ class SqueegeeStroke(Study):
         Output("acceleration_modulus", "m/s2", "acceleration modulus", "A omega^2 (3.3)"),
         Output("vibration_speed", "m/s", "vibration velocity amplitude", "A omega (3.2)"),
         Output("minimum_velocity", "m/s", "minimum tip velocity", "V_min = V0 - A omega"),
-        Output("velocity_regime", "1", "velocity regime"),
-        Output("time_in_contact", "s", "time the tip pushes the paste roll"),
-        Output("contact_fraction", "1", "fraction of the stroke in contact"),
-        Output("forward_crossings", "1", "forward passes of the reference position"),
-        Output("backward_crossings", "1", "backward passes of the reference position"),
+        Output("velocity_regime", "1", "velocity regime", _REGIME_DESCRIPTION),
+        Output("time_in_contact", "s", "time the tip pushes the paste roll",
+               "total length of the contact intervals over the analysed stroke"),
+        Output("contact_fraction", "1", "fraction of the stroke in contact",
+               "time_in_contact over the length of the analysed stroke"),
+        Output("forward_crossings", "1", "forward passes of the reference position",
+               "how often the tip passes the position moving forward (lines a, b of Figures "
+               "3.12, 3.13)"),
+        Output("backward_crossings", "1", "backward passes of the reference position",
+               "how often the tip passes the position moving backward (lines a, b of Figures "
+               "3.12, 3.13)"),
         _WALL,
     )
     default_outputs = ("displacement", "velocity", "paste_displacement", "paste_velocity",
@@ -384,9 +393,12 @@ class ApertureLevelling(Study):
         Output("forward_count", "1", "forward levellings", "forward passes of the tip"),
         Output("backward_count", "1", "backward levellings", "backward passes of the tip"),
         Output("levelling_count", "1", "total levellings", "forward plus backward passes"),
-        Output("fewest_backward_count", "1", "fewest backward levellings in the aperture"),
-        Output("most_backward_count", "1", "most backward levellings in the aperture"),
-        Output("mean_backward_count", "1", "mean backward levellings in the aperture"),
+        Output("fewest_backward_count", "1", "fewest backward levellings in the aperture",
+               "the smallest backward_count over the positions (Figures 3.14, 3.15)"),
+        Output("most_backward_count", "1", "most backward levellings in the aperture",
+               "the largest backward_count over the positions"),
+        Output("mean_backward_count", "1", "mean backward levellings in the aperture",
+               "backward_count averaged over the positions"),
         Output("strokes_per_position_exact", "1", "mean backward strokes per position, exact",
                "(s - arctan s)/pi, s = sqrt((A omega/V0)^2 - 1)"),
         Output("strokes_per_position_thesis", "1",
@@ -397,10 +409,17 @@ class ApertureLevelling(Study):
                "ceil(w) - 1 with the exact w"),
         Output("fewest_backward_strokes_thesis", "1", "fewest backward strokes by (3.24)",
                "largest n with A omega/(V0 pi) > n + 1/2"),
-        Output("condition_thesis", "1", "condition (3.24) for the needed backward strokes"),
-        Output("condition_exact", "1", "exact condition for the needed backward strokes"),
-        Output("condition_counted", "1", "needed backward strokes reached at every position"),
-        Output("end_time", "s", "end of the stroke"),
+        Output("condition_thesis", "1", "condition (3.24) for the needed backward strokes",
+               "A omega/(V0 pi) > n + 1/2 with n = backward_strokes_needed: 1 true, 0 false, "
+               "-1 for a law not parametrised like the sinusoidal one"),
+        Output("condition_exact", "1", "exact condition for the needed backward strokes",
+               "the fewest backward strokes from the exact strokes per position reach "
+               "backward_strokes_needed: 1 true, 0 false, -1 not applicable"),
+        Output("condition_counted", "1", "needed backward strokes reached at every position",
+               "fewest_backward_count >= backward_strokes_needed, as counted: 1 true, 0 false"),
+        Output("end_time", "s", "end of the stroke",
+               "the scene's end_time, or the instant after which the tip has passed the "
+               "aperture for good"),
         _WALL,
     )
     default_outputs = ("forward_count", "backward_count", "levelling_count",
@@ -520,13 +539,17 @@ class ProcessWindowMap(Study):
     )
     sweepable = frozenset({"frequency", "amplitude", "speed"})
     outputs = (
-        Output("window_class", "1", "process window class"),
-        Output("window_reason", "1", "reasons for the class"),
+        Output("window_class", "1", "process window class",
+               "the setting against the experimental window of Figure 4.20: 0 too weak, 1 "
+               "suitable, 2 too strong"),
+        Output("window_reason", "1", "reasons for the class",
+               "bit mask of the window's bounds the setting misses (flag_masks, "
+               "flag_meanings); 0 inside every bound"),
         Output("acceleration_modulus", "m/s2", "acceleration modulus", "A omega^2"),
         Output("vibration_speed", "m/s", "vibration velocity amplitude", "A omega"),
         Output("vibration_speed_ratio", "1", "vibration speed over printing speed",
                "A omega / V0: above 1 the tip moves backward in each cycle"),
-        Output("velocity_regime", "1", "velocity regime"),
+        Output("velocity_regime", "1", "velocity regime", _REGIME_DESCRIPTION),
         _WALL,
     )
     default_outputs = ("window_class", "window_reason", "acceleration_modulus",
@@ -734,10 +757,13 @@ class StrokeEventAccuracy(Study):
                "sum of |forward| and |backward| count differences, averaged over positions"),
         Output("separation_time_error", "s", "largest separation-instant error",
                "over the exact separations, to the nearest sampled one"),
-        Output("separation_count_error", "1", "error in the number of separations"),
-        Output("contact_time_error", "s", "error in the time in contact"),
+        Output("separation_count_error", "1", "error in the number of separations",
+               "|separations found from the samples - exact separations| over the stroke"),
+        Output("contact_time_error", "s", "error in the time in contact",
+               "|sampled - exact time_in_contact| over the stroke"),
         _WALL,
-        Output("exact_wall_time", "s", "wall-clock time of the exact analysis"),
+        Output("exact_wall_time", "s", "wall-clock time of the exact analysis",
+               "best of repeats: the cost the sampled analysis is compared against"),
         Output("exact_residual", "m", "largest residual of the exact crossings",
                "max |S(t) - x| over the located crossings of the positions"),
     )
@@ -866,14 +892,22 @@ class PasteRollForces(Study):
                "2 alpha sin(alpha)/(alpha^2 - sin^2 alpha) of (2.6)"),
         Output("screen_pressure_factor", "1", "Riemer screen pressure factor",
                "2 sin^2(alpha)/(alpha^2 - sin^2 alpha) of (2.6)"),
-        Output("squeegee_pressure", "Pa", "pressure on the squeegee (2.6)"),
-        Output("screen_pressure", "Pa", "pressure on the screen (2.6)"),
-        Output("lift_force", "N/m", "lift force on the squeegee per unit length (2.7)"),
+        Output("squeegee_pressure", "Pa", "pressure on the squeegee (2.6)",
+               "Riemer's pressure of the paste on the squeegee at the given distance from "
+               "the contact line: eta V/r times squeegee_pressure_factor"),
+        Output("screen_pressure", "Pa", "pressure on the screen (2.6)",
+               "Riemer's pressure of the paste on the screen at the given distance from the "
+               "contact line: eta V/r times screen_pressure_factor"),
+        Output("lift_force", "N/m", "lift force on the squeegee per unit length (2.7)",
+               "Riemer's force lifting the squeegee off the screen, per unit length of the "
+               "blade, growing with the roll factor f(Q)"),
         Output("resistance_ratio", "1", "blade resistance relative to the reference gap",
                "ln(2/g)/ln(2/g_ref) from (3.7)"),
         Output("resistance_reduction", "1", "reduction of the blade resistance",
                "1 - resistance_ratio"),
-        Output("particle_resistance", "N", "resistance on one particle (3.6)"),
+        Output("particle_resistance", "N", "resistance on one particle (3.6)",
+               "lubrication force of the blade on a particle at the gap gap_ratio x radius "
+               "in the liquid-rich layer; negative: against the squeegee's motion"),
         _WALL,
     )
     default_outputs = tuple(o.name for o in outputs if o.name != "wall_time")

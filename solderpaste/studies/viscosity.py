@@ -141,9 +141,12 @@ class _ViscosityStudy(Study):
         return {
             "model": ("model", labels, {"long_name": "viscosity model"}),
             "model_name": ("model", [c.name for c in choices],
-                           {"long_name": "registry name of the viscosity model"}),
+                           {"long_name": "registry name of the viscosity model",
+                            "description": "the plugin name the model was loaded by"}),
             "model_parameters": ("model", fixed,
-                                 {"long_name": "fixed model parameters (JSON)"}),
+                                 {"long_name": "fixed model parameters (JSON)",
+                                  "description": "the model's parameters that are not swept, "
+                                  "by name, in their registry units"}),
         }
 
 
@@ -223,8 +226,7 @@ class ViscosityCurves(_ViscosityStudy):
                 tail = tuple(d for d in tail if d != "pm")
             dims = tuple(pm_name if d == "pm" else d for d in ("model", *dims_sweep, *tail))
             grid.add(var, dims, (len(choices), *shape, *(sizes[d] for d in tail)),
-                     {"units": out.units, "long_name": out.long_name,
-                      "description": out.description})
+                     out.attrs())
         errors_at: list[tuple[tuple[Any, ...], str]] = []  # (key, why): failures only
         phi_m_used = _PhiMUsed(len(choices), n_pm)
 
@@ -255,7 +257,9 @@ class ViscosityCurves(_ViscosityStudy):
                 table[key] = message
             failed = int(np.count_nonzero(table != ""))
             data_vars["point_error"] = (("model", *dims_sweep), table.astype(str),
-                                        {"long_name": "error at this sweep point (empty: none)"})
+                                        {"long_name": "error at this sweep point (empty: none)",
+                                         "description": "why the model failed at the point: "
+                                         "its variables there are NaN"})
         coords = self._model_coords(choices, reg)
         coords["model_phi_m"] = phi_m_used.coordinate(("model", pm_name) if pm_dim
                                                       else ("model",))
@@ -416,9 +420,7 @@ class ViscosityRatio(_ViscosityStudy):
         data_vars = {}
 
         def put(name, dims, arr):
-            o = self.output(name)
-            data_vars[name] = (dims, arr, {"units": o.units, "long_name": o.long_name,
-                                           "description": o.description})
+            data_vars[name] = (dims, arr, self.output(name).attrs())
 
         if scene.wants("relative_viscosity"):
             put("relative_viscosity", ("model", "powder", "phi"), eta)
@@ -432,7 +434,10 @@ class ViscosityRatio(_ViscosityStudy):
         coords.update({
             "powder": ("powder", list(labels), {"long_name": "powder"}),
             "packing_density": ("powder", rho, {"units": "1",
-                                                "long_name": "random loose packing density"}),
+                                                "long_name": "random loose packing density",
+                                                "description": "the powder's packing density "
+                                                "rho; each model takes its own phi_m from it "
+                                                "(model_phi_m)"}),
             "phi": ("phi", phi, {"units": "1", "long_name": "solid volume fraction"}),
             "model_phi_m": phi_m_used.coordinate(("model", "powder")),
         })
@@ -664,10 +669,9 @@ class ViscosityWorkPrecision(Study):
         shape = (len(methods), len(ns), len(rtols))[3 - len(dims):]
         grid = open_grid(sink, reasons.size)
         o_err, o_wall = self.output("max_relative_error"), self.output("wall_time")
-        grid.add("max_relative_error", dims, shape,
-                 {"units": "1", "long_name": o_err.long_name, "description": o_err.description})
-        grid.add("wall_time", dims, shape,
-                 {"units": "s", "long_name": o_wall.long_name, "description": "best of repeats"})
+        grid.add("max_relative_error", dims, shape, o_err.attrs(units="1"))
+        grid.add("wall_time", dims, shape, o_wall.attrs(units="s",
+                                                        description="best of repeats"))
 
         def consume(first: int, chunk: list[Any]) -> None:
             for k, res in enumerate(chunk, start=first):
@@ -685,15 +689,21 @@ class ViscosityWorkPrecision(Study):
         if skipped:
             table = (reasons if by_method else reasons[0]).astype(str)
             data_vars["skip_reason"] = (dims, table, {
-                "long_name": "why this point was not computed (empty: it was)"})
-        method_attrs = {"long_name": "scipy.integrate.solve_ivp method of the integration"}
+                "long_name": "why this point was not computed (empty: it was)",
+                "description": "the model refused the integrator at this rtol (RK45 and "
+                "LSODA below 1e-12), or Radau was skipped as slow (allow_slow_radau)"})
+        method_attrs = {"long_name": "scipy.integrate.solve_ivp method of the integration",
+                        "description": "the integrator of the integrated form (6.10)"}
         coords = {"integrator": ("integrator", list(methods), method_attrs) if by_method
                   else ((), methods[0], method_attrs),
                   "n": ("n", np.asarray(ns, float), {"units": "1",
                                                      "long_name": "exponent n of (6.10)"}),
                   "rtol": ("rtol", np.asarray(rtols, float),
                            {"units": "1", "long_name": "relative tolerance of the integrator"}),
-                  "reference_model": ("n", refs, {"long_name": "closed form compared against"})}
+                  "reference_model": ("n", refs, {
+                      "long_name": "closed form compared against",
+                      "description": "the catalogue model that is (6.10) in closed form at "
+                      "this n, or exact-integral for the other n"})}
         return grid.finish(coords=coords, data_vars=data_vars,
                            attrs={"phi_m": phi_m, "closeness": closeness,
                                   "num_phi": int(phi.size), "skipped_points": skipped})
