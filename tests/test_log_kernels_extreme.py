@@ -23,6 +23,8 @@ import mpmath
 import numpy as np
 import pytest
 
+from solderpaste.core.floats import two_product_error
+from solderpaste.core.viscosity import ViscosityOverflowWarning
 from solderpaste.viscosity import closed_form as cf
 from solderpaste.viscosity.reference import sengun_formula
 
@@ -56,7 +58,7 @@ def _cases():
         yield cf.ArrheniusModel(intrinsic_viscosity=e), lambda p, pm, e=e: mpmath.exp(M(e) * p)
         yield (cf.BallRichmondModel(intrinsic_viscosity=e),
                lambda p, pm, e=e: (1 - p / pm) ** (-M(e) * pm))
-        for k in (3.0, 1e300):
+        for k in (3.0, 1e300, BIG):
             yield cf.BallRichmondModel(intrinsic_viscosity=e, crowding_factor=k), _ball(e, k)
         yield (cf.MooneyModel(intrinsic_viscosity=e),
                lambda p, pm, e=e: mpmath.exp(M(e) * p / (1 - p / pm)))
@@ -157,6 +159,83 @@ def test_the_reported_cases_are_finite_and_right(name, params, phi, phi_m, expec
     assert got == pytest.approx(expected, rel=1e-14 if expected < 1.0 else 1e-7, abs=0.0)
 
 
+POWER_LAWS = ("storms", "krieger-dougherty", "ball-richmond")
+
+
+@pytest.mark.parametrize("case", [c for c in CASES if c[0].name in POWER_LAWS],
+                         ids=[i for i, c in zip(_ids(), CASES) if c[0].name in POWER_LAWS])
+def test_eta_r_of_the_power_laws_is_accurate_at_extreme_parameters(case):
+    # np.power multiplied the rounding of its base by the exponent: with exponent_factor,
+    # [eta] or [eta]/k ~ 1e300, 1 + t, 1 - u lost t, u and eta_r was 1 where it is e^(a t)
+    model, formula = case
+    pairs = _grid(model)
+    phi = np.array([p for p, _ in pairs])
+    pm = None if pairs[0][1] is None else np.array([q for _, q in pairs])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        got = model.relative_viscosity(phi, pm)
+    assert all(isinstance(w.message, ViscosityOverflowWarning) for w in caught), \
+        [str(w.message) for w in caught]
+    assert bool(caught) == bool(np.isinf(got).any())
+    eps = 2.0 ** -52
+    with mpmath.workdps(700 if model.name == "storms" else 350):
+        for (p, q), value in zip(pairs, got):
+            exact = formula(M(p), None if q is None else M(q))
+            where = f"{model.name}{dict(model._params)} at phi = {p!r}, phi_m = {q!r}"
+            if exact > BIG * (1 + eps):
+                assert value == math.inf, where
+            elif exact < BIG * (1 - eps):
+                err = float(abs(M(value) / exact - 1))
+                bound = 4 * eps * max(1.0, float(mpmath.log(exact)))
+                assert err <= bound, f"{where}: relative error {err:.3g}, eta_r = {exact}"
+
+
+@pytest.mark.parametrize("model, phi, phi_m, expected", [
+    # [eta] phi_m = 1.0002e-309 and [eta]/k = 9.92e-310 are subnormal (fl() of them erred by
+    # 2.5e-15, relative, at these phi_m and k, chosen where it errs most), ln eta_r is not:
+    # the products are taken scaled
+    (cf.KriegerDoughertyModel(intrinsic_viscosity=1e-300), 1.000215107553776e-09,
+     1.000215107553777e-09, "3.4513002551892244049081246230873955e-308"),
+    (cf.BallRichmondModel(intrinsic_viscosity=1e-300), 1.000215107553776e-09,
+     1.000215107553777e-09, "3.4513002551892244049081246230873955e-308"),
+    (cf.BallRichmondModel(intrinsic_viscosity=1e-300, crowding_factor=1007798899.4497249),
+     9.92261452702534e-10, None, "3.4292147642688064372175907801323666e-308"),
+])
+def test_a_subnormal_coefficient_keeps_every_bit(model, phi, phi_m, expected):
+    got = model.log_relative_viscosity(phi, phi_m)
+    assert abs(M(got) / mpmath.mpf(expected) - 1) <= 2.0 ** -52
+
+
+def _storms(r, f):
+    return lambda p, pm: (1 + M(r) * p / (1 - p / pm)) ** (M(f) * pm)
+
+
+@pytest.mark.parametrize("model, phi, phi_m, formula", [
+    # (1 + t)^(3.3 phi_m) with exponent_factor = 1e300 and t = 1e-300: 1 + t = 1, and
+    # 1^(1e300) = 1 where eta_r = e^(1e300 log1p(1e-300)) = e
+    (cf.StormsModel(exponent_factor=1e300), 1e-300, 1.0, _storms(1.0, 1e300)),
+    (cf.StormsModel(coefficient=1e-300, exponent_factor=1e300), 0.5, 1.0,
+     _storms(1e-300, 1e300)),
+    # (1 - u)^(-[eta] phi_m), (1 - k phi)^(-[eta]/k) with [eta] = 1e300: likewise
+    (cf.KriegerDoughertyModel(intrinsic_viscosity=1e300), 1e-300, 1.0, _ball(1e300, 1.0)),
+    (cf.BallRichmondModel(intrinsic_viscosity=1e300), 1e-300, 1.0, _ball(1e300, 1.0)),
+    (cf.BallRichmondModel(intrinsic_viscosity=1e300, crowding_factor=3.0), 1e-300, None,
+     _ball(1e300, 3.0)),
+    # [eta]/k = 1.8e8 on 1 - k phi = 1 - 1e-8 (k = 1e300): 2.3e7 eps off before
+    (cf.BallRichmondModel(intrinsic_viscosity=BIG, crowding_factor=1e300), 1e-308, None,
+     _ball(BIG, 1e300)),
+])
+def test_a_huge_exponent_no_longer_loses_the_base(model, phi, phi_m, formula):
+    with mpmath.workdps(700):
+        exact = formula(M(phi), None if phi_m is None else M(phi_m))
+        bound = 4 * 2.0 ** -52 * max(1.0, float(mpmath.log(exact)))
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            got = model.relative_viscosity(phi, phi_m)
+        assert float(abs(M(got) / exact - 1)) <= bound
+    assert got > 2.0  # e, e, e, e, e and 6.04: it was 1.0
+
+
 def test_a_point_does_not_depend_on_the_others_it_is_evaluated_with():
     # the mended points (overflow, underflow) are chosen per point, not per call
     for model, pm in ((cf.ChongModel(coefficient=1e300), 0.6),
@@ -206,6 +285,19 @@ def test_ordinary_inputs_take_the_plain_formulas_bit_for_bit():
     x = cf.log1m_ratio(phi, 0.6)
     assert (cf.ModifiedNModel().log_relative_viscosity(phi, 0.6)
             == np.expm1(x * -0.5) * (2.5 * 0.6 / 0.5)).all()
+    # eta_r of the power laws: np.power of the plain base (their exponents are below 32)
+    assert (cf.StormsModel().relative_viscosity(phi, 0.6)
+            == np.power(1.0 * phi / w + 1.0, 3.3 * 0.6)).all()
+    assert (cf.KriegerDoughertyModel().relative_viscosity(phi, 0.6)
+            == np.power(w, -(2.5 * 0.6))).all()
+    assert (cf.BallRichmondModel().relative_viscosity(phi, 0.6)
+            == np.power(w, -(2.5 * 0.6))).all()
+    for k in (3.0, 1e300):  # 1 - k phi: Dekker's two-product, unscaled below k = 2^900
+        at = phi / 0.6 * cf.BallRichmondModel(crowding_factor=k).max_solid_fraction(None)
+        p = k * at
+        plain = (1.0 - p) - two_product_error(k, at, p)
+        assert (cf.BallRichmondModel(crowding_factor=k).relative_viscosity(at)
+                == np.power(plain, -(2.5 / k))).all()
     phi = np.linspace(0.0, 1.0, 2001)
     assert (cf.PowerSeriesModel(coefficients=[2.5, 10.05]).relative_viscosity(phi)
             == (10.05 * phi + 2.5) * phi + 1.0).all()

@@ -15,7 +15,11 @@ Numerics common to the kernels
   positive terms, so there is no cancellation at either end and no branch.
 * Power laws are evaluated directly (``np.power``), not as ``exp`` of their logarithm: their
   condition number with respect to the exactly computed base is the exponent (order one),
-  while ``exp(log)`` would multiply the error of the logarithm by ``|ln eta_r|``.
+  while ``exp(log)`` would multiply the error of the logarithm by ``|ln eta_r|``. Where the
+  exponent is huge (``[eta] phi_m``, ``[eta]/k``, ``3.3 phi_m`` beyond 32, e.g. ``1e300``)
+  and ``ln eta_r`` is not, the power multiplied the rounding of its base (``1 + t`` loses
+  ``t`` below 1e-16) into a wrong ``eta_r`` (1 where it is ``e``): there ``exp`` of the log
+  kernel is taken instead (:func:`_exp_where_power_loses`).
 * Models whose ``eta_r`` is an exponential (Arrhenius, Mooney, modified-n) use ``exp`` of the
   accurate logarithm, which overflows to ``inf`` only where ``ln eta_r`` exceeds
   ``ln(max float64) = 709.78``; ``log_relative_viscosity`` stays finite there.
@@ -24,13 +28,17 @@ Numerics common to the kernels
   ``R phi/(1 - u)`` (Storms), ``C_1 (3 pi/8) c B`` (Sengun) or a power series' partial sums
   overflow, the logarithm is taken of the factors (``ln C + ln phi - ln(1 - u)``, or of the
   series scaled by a power of two), and where a product underflows into the subnormals it is
-  taken scaled (:func:`_product`). The points mended are found from the floating-point
+  taken scaled (:func:`_product`; also the coefficient ``[eta] phi_m`` or ``[eta]/k`` of
+  Krieger-Dougherty, Ball-Richmond and Sudduth where it is subnormal, below 2.2e-308:
+  :func:`_coefficient_times`). The points mended are found from the floating-point
   flags, free on the ordinary path, and chosen per point: ordinary inputs give the plain
-  formulas bit for bit.
+  formulas bit for bit. ``1 - k phi`` stays error-free up to ``k`` = the largest float.
   Measured against mpmath over parameters 1e-300 to the largest float, ``phi_m`` from 1e-300
   to 1 and ``phi`` from 0 to ``phi_m (1 - 1e-15)``: ``ln eta_r`` within 15 eps (modified-n,
   n = 2 near ``phi_m``; the others 2 eps), ``inf`` only where it is beyond the floats, and no
-  numpy warning (``tests/test_log_kernels_extreme.py``).
+  numpy warning (``tests/test_log_kernels_extreme.py``). ``eta_r`` of Storms,
+  Krieger-Dougherty and Ball-Richmond over the same grid: within 4 eps
+  ``max(1, ln eta_r)``.
 """
 
 from __future__ import annotations
@@ -103,13 +111,23 @@ def _cube_root_beta(phi, phi_m):
     return c, beta
 
 
+#: Beyond this crowding factor Veltkamp's split of ``k`` nears overflow (``2^995``):
+#: :func:`_one_minus_product` scales ``k`` and ``phi`` by powers of two first.
+_HUGE_FACTOR = 2.0 ** 900
+
+
 def _one_minus_product(k: float, phi):
     """``1 - k*phi`` to full relative accuracy, also as ``k*phi -> 1``.
 
     The product is split error-free (Dekker's two-product), ``k*phi = p + e`` exactly; then
     ``1 - p`` is exact by Sterbenz' lemma where ``p`` is in [1/2, 2] and the result is
-    rounded once.
+    rounded once. A ``k`` beyond ``2^900`` (up to the largest float, where Veltkamp's split
+    of ``k`` overflows and gave NaN) is split as ``(k 2^-500) (phi 2^500)``: both scalings
+    are exact (``phi < 1/k`` is at most ``2^-900``, also in the subnormals), so the product
+    and its error are those of ``k*phi``, bit for bit where both forms are exact.
     """
+    if k > _HUGE_FACTOR:
+        k, phi = math.ldexp(k, -500), np.ldexp(phi, 500)
     p = k * phi
     return (1.0 - p) - two_product_error(k, phi, p)
 
@@ -185,6 +203,61 @@ def _product(*factors, divisor=None):
         expo = expo - e
     with np.errstate(over="ignore", under="ignore"):
         return np.ldexp(mant, expo)
+
+
+def _coefficient_times(eta: float, phi_m, k, x):
+    """``a x`` for ``x >= 0``, with ``a = [eta] phi_m`` (``k`` None) or ``[eta]/k``: ``ln eta_r``
+    of Krieger-Dougherty and Ball-Richmond (``x = -ln(1 - phi/phi_m)``, ``-ln(1 - k phi)``)
+    and of Sudduth's (6.10) (``x`` its integral).
+
+    Where ``a`` falls into the subnormals (below 2.2e-308: ``[eta] ~ 1e-300`` with a small
+    ``phi_m``, or ``k`` near the largest float) it has lost significant bits, up to all of
+    them; there the product is taken scaled (:func:`_product`), accurate wherever ``a x`` is
+    a normal float. Elsewhere it is the plain product, bit for bit; ``inf`` only where
+    ``a x`` itself is beyond the floats, without numpy's overflow warning.
+    """
+    a, flagged = _flagged(np.multiply, eta, phi_m) if k is None else _flagged(np.divide, eta, k)
+    with np.errstate(over="ignore"):  # inf only where ln eta_r itself is beyond the floats
+        out = a * x
+    if flagged:  # a underflowed (it cannot overflow: phi_m <= 1, k >= 1)
+        lost = np.broadcast_to(a < _TINY, out.shape) & (x > 0.0)
+        if lost.any():
+            if k is None:
+                out[lost] = _product(eta, np.broadcast_to(phi_m, out.shape)[lost],
+                                     np.broadcast_to(x, out.shape)[lost])
+            else:
+                out[lost] = _product(eta, np.broadcast_to(x, out.shape)[lost], divisor=k)
+    return out
+
+
+#: The exponent beyond which :func:`_exp_where_power_loses` looks at a power law's points.
+_LARGE_EXPONENT = 32.0
+
+
+def _exp_where_power_loses(model, out, a, phi, phi_m):
+    """Mend ``out``, a power law's ``eta_r = base^(+-a)`` evaluated by ``np.power``, where
+    ``exp(ln eta_r)`` is the more accurate: where ``a`` is large and ``ln eta_r`` is not.
+
+    The power multiplies the rounding of its base (half an ulp: ``1 + t`` loses ``t`` below
+    1e-16) by ``a``, a relative error of ``eta_r`` up to ``a eps/2`` (with ``a = 1e300`` and
+    ``t = 1e-300``, ``1^a = 1`` where ``eta_r = e^(a t)``); ``exp`` of the log kernel (within
+    2 eps, relative) errs by about ``(2 ln eta_r + 1/2) eps``. Where ``a > 32`` and
+    ``a > 4 max(1, ln eta_r)`` the exp form is taken (the log kernel is evaluated at the
+    points with ``a > 32`` only): ``eta_r`` is then within about ``max(17, 2 ln eta_r)``
+    eps. Points with ``a <= 32`` (every ordinary parameter: ``[eta] phi_m``, ``[eta]/k``,
+    ``3.3 phi_m`` are a few units) keep the plain power, bit for bit.
+    """
+    if out.size == 0 or np.max(a) <= _LARGE_EXPONENT:
+        return out
+    big = np.broadcast_to(a > _LARGE_EXPONENT, out.shape)
+    at_pm = None if phi_m is None else np.broadcast_to(phi_m, out.shape)[big]
+    log_eta = model._log_relative_viscosity(np.broadcast_to(phi, out.shape)[big], at_pm)
+    better = np.broadcast_to(a, out.shape)[big] > 4.0 * np.maximum(log_eta, 1.0)
+    mend = np.zeros(out.shape, dtype=bool)
+    mend[big] = better
+    with np.errstate(over="ignore"):  # inf where eta_r is beyond the floats
+        out[mend] = np.exp(log_eta[better])
+    return out
 
 
 # -- dilute limits -------------------------------------------------------------------------------
@@ -315,7 +388,11 @@ class BallRichmondModel(CrowdingFactorMixin, ViscosityModel):
 
     ``1 - k*phi`` is evaluated error-free (Dekker's two-product and Sterbenz' lemma), so the
     model keeps full relative accuracy as :math:`k\phi \to 1`; the domain's upper end is the
-    float rounding of :math:`1/k` below which :math:`1 - k\phi > 0` holds exactly.
+    float rounding of :math:`1/k` below which :math:`1 - k\phi > 0` holds exactly. At extreme
+    parameters (:math:`[\eta]` or :math:`k` up to the largest float, :math:`[\eta]/k` or
+    :math:`[\eta]\phi_m` in the subnormals, a huge exponent on a base that rounds to 1)
+    see the module's numerics: ``ln eta_r`` within 2 eps, ``eta_r`` within 4 eps
+    :math:`\max(1, \ln\eta_r)`.
 
     Parameters
     ----------
@@ -354,18 +431,18 @@ class BallRichmondModel(CrowdingFactorMixin, ViscosityModel):
     def _log_relative_viscosity(self, phi, phi_m):
         eta = self._params["intrinsic_viscosity"]
         k = self._params["crowding_factor"]
-        with np.errstate(over="ignore"):  # inf only where ln eta_r itself is beyond the floats
-            if k is None:
-                return -(eta * phi_m) * log1m_ratio(phi, phi_m)
-            return -(eta / k) * _log1m_product(k, phi)
+        x = -log1m_ratio(phi, phi_m) if k is None else -_log1m_product(k, phi)
+        return _coefficient_times(eta, phi_m, k, x)
 
     @_kernel
     def _relative_viscosity(self, phi, phi_m):
         eta = self._params["intrinsic_viscosity"]
         k = self._params["crowding_factor"]
         base = one_minus_ratio(phi, phi_m) if k is None else _one_minus_product(k, phi)
+        a = eta * phi_m if k is None else eta / k
         with np.errstate(over="ignore", divide="ignore"):  # inf where eta_r is beyond floats
-            return np.power(base, -(eta * phi_m) if k is None else -(eta / k), out=base)
+            out = np.power(base, -a, out=base)
+        return _exp_where_power_loses(self, out, a, phi, phi_m)
 
 
 class MooneyModel(ViscosityModel):
@@ -431,7 +508,11 @@ class KriegerDoughertyModel(ViscosityModel):
         \qquad \text{(thesis eq. 6.4)}
 
     Sudduth's form (6.10) with :math:`n = 1`, :math:`k = 1/\phi_m`; the Ball–Richmond model
-    (6.9) with :math:`k = 1/\phi_m`.
+    (6.9) with :math:`k = 1/\phi_m`. Where :math:`[\eta]\phi_m` falls into the subnormals
+    (below 2.2e-308) ``ln eta_r`` is formed scaled and keeps every bit; where it is huge
+    (:math:`[\eta] = 10^{300}`) and ``ln eta_r`` is not, ``eta_r`` is ``exp(ln eta_r)``
+    (the power would lose ``phi/phi_m`` in ``1 - phi/phi_m``): ``eta_r`` within 4 eps
+    :math:`\max(1, \ln\eta_r)` (see the module's numerics).
 
     Parameters
     ----------
@@ -458,14 +539,16 @@ class KriegerDoughertyModel(ViscosityModel):
 
     @_kernel
     def _log_relative_viscosity(self, phi, phi_m):
-        with np.errstate(over="ignore"):  # inf only where ln eta_r itself is beyond the floats
-            return -(self._params["intrinsic_viscosity"] * phi_m) * log1m_ratio(phi, phi_m)
+        return _coefficient_times(self._params["intrinsic_viscosity"], phi_m, None,
+                                  -log1m_ratio(phi, phi_m))
 
     @_kernel
     def _relative_viscosity(self, phi, phi_m):
         out = one_minus_ratio(phi, phi_m)
+        a = self._params["intrinsic_viscosity"] * phi_m
         with np.errstate(over="ignore"):  # inf where eta_r is beyond the floats
-            return np.power(out, -(self._params["intrinsic_viscosity"] * phi_m), out=out)
+            out = np.power(out, -a, out=out)
+        return _exp_where_power_loses(self, out, a, phi, phi_m)
 
 
 class MaronPierceModel(ViscosityModel):
@@ -1018,7 +1101,10 @@ class StormsModel(ViscosityModel):
         \qquad \text{(thesis eq. 6.16)}
 
     with :math:`R` and :math:`\phi_m` depending on the size ratio and the composition of the
-    powder.
+    powder. With a huge ``exponent_factor`` (:math:`3.3\,\phi_m` beyond 32, e.g. 1e300) and
+    a small ratio, ``1 + t`` loses ``t`` and the power gave 1 where
+    :math:`\eta_r = e^{3.3 \phi_m \ln(1 + t)}`: there ``eta_r`` is ``exp`` of the log
+    kernel (``log1p``), within 4 eps :math:`\max(1, \ln\eta_r)` (see the module's numerics).
 
     Parameters
     ----------
@@ -1096,7 +1182,9 @@ class StormsModel(ViscosityModel):
             phi_o, pm_o = (a[over] for a in np.broadcast_arrays(phi, phi_m))
             with np.errstate(over="ignore"):
                 out[over] = np.exp(self._log_relative_viscosity(phi_o, pm_o))
-        return out
+        # a huge exponent (exponent_factor ~ 1e300) on 1 + t, which lost t: exp(ln)
+        return _exp_where_power_loses(self, out, self._params["exponent_factor"] * phi_m, phi,
+                                      phi_m)
 
 
 # -- empirical series ----------------------------------------------------------------------------

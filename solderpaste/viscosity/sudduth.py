@@ -15,7 +15,8 @@ import numpy as np
 from solderpaste.core.errors import ParameterError, SolderpasteError
 from solderpaste.core.parameters import Parameter
 from solderpaste.core.viscosity import ViscosityModel, log1m_ratio
-from solderpaste.viscosity.closed_form import CrowdingFactorMixin, _kernel, _log1m_product
+from solderpaste.viscosity.closed_form import (CrowdingFactorMixin, _coefficient_times, _kernel,
+                                              _log1m_product)
 
 __all__ = ["SudduthModel"]
 
@@ -108,6 +109,23 @@ class SudduthModel(CrowdingFactorMixin, ViscosityModel):
     :math:`s = 30` 10 s at ``rtol = 1e-10`` and 30 s at 1e-13, where DOP853 takes 0.1 s;
     it warns beyond 5 000 steps. Its Jacobian, zero (the right-hand side does not depend on
     :math:`y`), is given, which saves only the difference quotients.
+
+    Extreme parameters: over ``[eta]`` = 2.5, 1e300, 1e-300 and the largest float, ``phi_m``
+    = 1, 0.6, 1e-8, 1e-20, 1e-300 or ``k`` = 1, 3, 1e20, 1e300 and the largest float,
+    :math:`n` = 0, 1 - 1e-8, 1 - 1e-15, 1, 1 + 1e-15, 1 + 1e-8, 1.5, 2, 5 and
+    ``phi/phi_m`` from 0 and 1e-300 to 1 - 1e-15, ``ln eta_r`` is within ``rtol`` of mpmath
+    (DOP853, measured: 0.05 ``rtol`` at the default 1e-10, 0.23 at 1e-13, 0.12 at 1e-2;
+    RK45 0.19 and LSODA 0.27 at 1e-10) wherever it is a normal float, 0 or a subnormal where
+    it is below the floats, and ``inf`` only where it is beyond them (within ``rtol`` of
+    the largest float, 1.8e308, it may fall on either side), with no numpy warning.
+    ``[eta]/k`` (``[eta] phi_m``) is taken scaled where it falls into the subnormals,
+    ``1 - k phi`` stays error-free up to ``k`` = the largest float, and for :math:`n < 1`
+    :math:`y` is kept below its bound :math:`1/(1 - n)`. ``eta_r`` is ``exp`` of
+    ``ln eta_r``: within ``rtol |ln eta_r|`` (and an ulp) of mpmath, ``inf`` with a
+    :class:`~solderpaste.core.viscosity.ViscosityOverflowWarning` where it is beyond the
+    floats. ``s`` is at most 38 for any float input, so the parameters do not change the
+    cost: no evaluation of that grid took more than about 0.2 s with DOP853 (at ``rtol`` = 1e-13),
+    0.05 s with LSODA, 1 s with RK45 (at 1e-12); Radau is the slow one, and warns (above).
 
     Parameters
     ----------
@@ -241,16 +259,18 @@ class SudduthModel(CrowdingFactorMixin, ViscosityModel):
                 f"(6.10) up to s = {targets[-1]!r}: {sol.message}"
             )
         out[positive] = sol.y[0][where]
+        if rate < 0.0:
+            # For n < 1, y(s) < 1/(1 - n) (the integral up to s = inf). Near the divergence
+            # y is within 1e-15 of that bound, and the solver's error (rtol) may cross it: kept
+            # below, so that [eta] near the largest float gives ln eta_r = [eta] phi_m y
+            # finite, not inf. Points below the bound, all others, are left as they are.
+            np.minimum(out, -1.0 / rate, out=out)
         return out
 
     @_kernel
     def _log_relative_viscosity(self, phi, phi_m):
         k = self._params["crowding_factor"]
-        eta = self._params["intrinsic_viscosity"]
-        if k is None:
-            s = -log1m_ratio(phi, phi_m)
-            scale = eta * phi_m                      # [eta]/k with k = 1/phi_m
-        else:
-            s = -_log1m_product(k, phi)
-            scale = eta / k
-        return scale * self.integral(s)
+        s = -log1m_ratio(phi, phi_m) if k is None else -_log1m_product(k, phi)
+        # ([eta]/k) y, [eta] phi_m y with k = 1/phi_m: taken scaled where [eta]/k underflowed
+        return _coefficient_times(self._params["intrinsic_viscosity"], phi_m, k,
+                                  self.integral(s))
