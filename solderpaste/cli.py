@@ -330,13 +330,38 @@ def _check_plot_folder(plot_dir: str | None) -> None:
         return
 
 
+def _same_value(x, y) -> bool:
+    """Whether two attribute values are equal: arrays (``box_shape``, ``window``) compared
+    element by element, NaN equal to NaN as in ``identical``, where ``==`` would raise."""
+    import numpy as np
+
+    if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
+        x, y = np.asarray(x), np.asarray(y)
+        if x.shape != y.shape:
+            return False
+        try:
+            return bool(np.array_equal(x, y, equal_nan=True))
+        except TypeError:  # strings or objects: no NaN to speak of
+            return bool(np.array_equal(x, y))
+    try:
+        return bool(x == y) or (x != x and y != y)
+    except (TypeError, ValueError):
+        return False
+
+
+def _differing_keys(old: dict, new: dict) -> list[str]:
+    """The attribute names whose values differ (or are only in one of ``old``, ``new``)."""
+    return sorted(key for key in set(old) | set(new)
+                  if key not in old or key not in new or not _same_value(old[key], new[key]))
+
+
 def _relative_difference(old, new) -> float:
     """The largest ``|new - old| / |old|`` of two variables' values (0 where both are equal,
     NaN in the same places included); ``inf`` where they cannot be compared so (attributes,
     dimensions, NaN placement or types differ)."""
     import numpy as np
 
-    if old.dims != new.dims or old.shape != new.shape or old.attrs != new.attrs:
+    if old.dims != new.dims or old.shape != new.shape or _differing_keys(old.attrs, new.attrs):
         return math.inf
     x, y = np.asarray(old.values), np.asarray(new.values)
     if not (np.issubdtype(x.dtype, np.number) and np.issubdtype(y.dtype, np.number)):
@@ -408,7 +433,7 @@ def _rerun(args) -> int:
     import json
 
     from solderpaste.core.dataset import strip_timings
-    from solderpaste.io import list_studies, open_study
+    from solderpaste.io import list_studies, open_study, stored_scene
     from solderpaste.studies.runner import run_scene
 
     if args.rtol < 0 or not math.isfinite(args.rtol):  # refused before the study runs
@@ -418,19 +443,12 @@ def _rerun(args) -> int:
                              "difference >= 0 (0: bit-identical).")
     stored = open_study(args.archive, args.group)
     info = {s.group: s for s in list_studies(args.archive)}[args.group]
-    text = info.attrs.get("solderpaste_scene")
-    if text is None:
-        from solderpaste.core.errors import ArchiveError
-
-        raise ArchiveError(f"group {args.group!r} of {args.archive} records no scene "
-                           "(solderpaste_scene attribute); it cannot be re-run.")
-    scene = json.loads(text)
     # An archive written before the seeding was recorded had positional streams (point i,
-    # child i of the seed): it is re-run so, and compared as it was stored, without the
-    # setting its scene and attributes could not have had.
+    # child i of the seed): it is re-run so (stored_scene fills that in), and compared as it
+    # was stored, without the setting its scene and attributes could not have had.
+    scene = stored_scene(args.archive, args.group)
+    text = info.attrs["solderpaste_scene"]
     recorded_seeding = "solderpaste_seeding" in info.attrs
-    if not recorded_seeding and "seeding" not in scene:
-        scene["seeding"] = "positional"
     stored_plugins = _plugin_origins(info.attrs)
     if stored_plugins is not None:
         _check_plugins_installed(stored_plugins, args.archive, args.group)
@@ -470,10 +488,11 @@ def _rerun(args) -> int:
     # Likewise a description this version gives a variable the stored one had none of: it
     # documents the same values (the values and every other attribute are still compared).
     described = sorted(name for name in set(a.variables) & set(b.variables)
-                       if "description" in b.variables[name].attrs
-                       and "description" not in a.variables[name].attrs)
-    for name in described:
+                       if b.variables[name].attrs.get("description")
+                       and not a.variables[name].attrs.get("description"))
+    for name in described:  # (an older version wrote some as "", some not at all)
         b.variables[name].attrs.pop("description")
+        a.variables[name].attrs.pop("description", None)
     notes = [f"new in this version, not compared: {', '.join(added)}"] if added else []
     if described:
         notes.append(f"descriptions new in this version: {', '.join(described)}")
@@ -486,7 +505,7 @@ def _rerun(args) -> int:
         return 0
     apart = {name: _relative_difference(a[name], b[name])
              for name in set(a.variables) & set(b.variables) if not a[name].identical(b[name])}
-    same_attrs = (a.attrs == b.attrs and set(a.variables) == set(b.variables)
+    same_attrs = (not _differing_keys(a.attrs, b.attrs) and set(a.variables) == set(b.variables)
                   and not plugin_lines)
     if same_attrs and apart and all(d <= args.rtol for d in apart.values()):
         worst = max(apart, key=apart.get)
@@ -509,10 +528,9 @@ def _rerun(args) -> int:
             print(f"  {name}: " + (f"values differ by up to {by:.3g} relative (an --rtol "
                                    "that large would accept them)" if math.isfinite(by) else
                                    "values or attributes differ"), file=sys.stderr)
-    for key in sorted(set(a.attrs) | set(b.attrs)):
-        if a.attrs.get(key) != b.attrs.get(key):
-            print(f"  attribute {key}: {a.attrs.get(key)!r} -> {b.attrs.get(key)!r}",
-                  file=sys.stderr)
+    for key in _differing_keys(a.attrs, b.attrs):
+        print(f"  attribute {key}: {a.attrs.get(key)!r} -> {b.attrs.get(key)!r}",
+              file=sys.stderr)
     if versions_note:
         print(f"  {versions_note}", file=sys.stderr)
     return EXIT_RERUN_DIFFERS

@@ -4,6 +4,7 @@
 >>> io.save(ds, "results.nc")            # doctest: +SKIP
 'viscosity-curves'
 >>> io.open_study("results.nc", "viscosity-curves")   # doctest: +SKIP
+>>> solderpaste.run(io.stored_scene("results.nc", "viscosity-curves"))  # doctest: +SKIP
 """
 
 from solderpaste.io.archive import (
@@ -12,6 +13,7 @@ from solderpaste.io.archive import (
     list_studies,
     open_study,
     save,
+    stored_scene,
 )
 
-__all__ = ["ARCHIVE_VERSION", "StudyInfo", "list_studies", "open_study", "save"]
+__all__ = ["ARCHIVE_VERSION", "StudyInfo", "list_studies", "open_study", "save", "stored_scene"]

@@ -20,7 +20,8 @@ from typing import Any
 
 from solderpaste.core.errors import ArchiveError
 
-__all__ = ["ARCHIVE_VERSION", "StudyInfo", "add_group_from", "list_studies", "open_study", "save"]
+__all__ = ["ARCHIVE_VERSION", "StudyInfo", "add_group_from", "list_studies", "open_study", "save",
+           "stored_scene"]
 
 #: Schema version of the archive layout, stored in the root group.
 ARCHIVE_VERSION = 1
@@ -100,6 +101,49 @@ def list_studies(path: str | os.PathLike) -> list[StudyInfo]:
         raise ArchiveError(f"{str(path)!r} could not be read: {exc}") from exc
     finally:
         nc.close()
+
+
+def stored_scene(path: str | os.PathLike, group: str) -> dict[str, Any]:
+    """The scene that made study ``group`` of the archive at ``path``, ready to run again.
+
+    It is the group's ``solderpaste_scene`` record, with ``seeding = "positional"`` filled in
+    where the group records no ``solderpaste_seeding`` (an archive written before seeding was
+    recorded: its points had positional streams), so that ``solderpaste.run(stored_scene(path,
+    group))`` repeats the stored result, as ``solderpaste rerun`` does. Running the bare record
+    of such an archive would give its points keyed streams, and other values.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The archive.
+    group : str
+        The study's group (:func:`list_studies` names them).
+
+    Returns
+    -------
+    dict
+        The scene, as :func:`solderpaste.run` takes it.
+
+    Raises
+    ------
+    ArchiveError
+        Where there is no such group, or it records no scene.
+    """
+    import json
+
+    groups = {s.group: s for s in list_studies(path)}
+    if group not in groups:
+        raise ArchiveError(f"archive {str(path)!r} has no group {group!r}; its groups: "
+                           f"{', '.join(groups) or 'none'}.")
+    info = groups[group]
+    text = info.attrs.get("solderpaste_scene")
+    if text is None:
+        raise ArchiveError(f"group {group!r} of {str(path)!r} records no scene "
+                           "(solderpaste_scene attribute); it cannot be re-run.")
+    scene = json.loads(text)
+    if "solderpaste_seeding" not in info.attrs and "seeding" not in scene:
+        scene["seeding"] = "positional"
+    return scene
 
 
 def open_study(path: str | os.PathLike, group: str | None = None):

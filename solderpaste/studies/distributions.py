@@ -270,21 +270,32 @@ class SizeDistributionStudy(Study):
         if window is not None and (len(window) != 2 or not window[0] < window[1]):
             raise SceneError(f"size-distribution: window = {list(window)} must be two "
                              "diameters [low, high] with low < high.")
-        entries = []  # (label, name, params)
-        for choice in scene.models["distribution"]:
-            points = choice.points()
-            for point in points:
-                label = choice.label()
-                if choice.sweeps:
-                    inner = ", ".join(f"{k}={point[k]:g}" if isinstance(point[k], float)
-                                      else f"{k}={point[k]}" for k in choice.sweeps)
-                    label = f"{label} [{inner}]"
-                entries.append((label, choice.name, point))
+        def labelled(exact: bool):
+            out = []  # (label, name, params, key)
+            for choice in scene.models["distribution"]:
+                for point in choice.points():
+                    label = choice.label()
+                    if choice.sweeps:
+                        inner = ", ".join(
+                            f"{k}={point[k]!r}" if exact and isinstance(point[k], float)
+                            else f"{k}={point[k]:g}" if isinstance(point[k], float)
+                            else f"{k}={point[k]}" for k in choice.sweeps)
+                        label = f"{label} [{inner}]"
+                    # the stream's key: the powder and its swept values exactly (not as the
+                    # label rounds them)
+                    key = (("distribution", choice.label()),
+                           *((f"swept {k}", point[k]) for k in choice.sweeps))
+                    out.append((label, choice.name, point, key))
+            return out
+
+        entries = labelled(False)
+        if len({e[0] for e in entries}) != len(entries):
+            entries = labelled(True)  # swept values that agree to 6 digits, told apart
         labels = [e[0] for e in entries]
         if len(set(labels)) != len(labels):
             raise SceneError("size-distribution: two distributions have the same label; give "
                              "each a distinct label = \"...\".")
-        models = [reg.load("distribution", name, **params) for _, name, params in entries]
+        models = [reg.load("distribution", name, **params) for _, name, params, _ in entries]
         if p["radius"] is not None:
             radius = np.asarray(scene.values("radius"), dtype=float)
         else:
@@ -293,11 +304,11 @@ class SizeDistributionStudy(Study):
         wanted = tuple(o.name for o in self.outputs if scene.wants(o.name))
         tasks = [(name, params, radius, quantiles, p["n_samples"], window,
                   p["stencil_thickness"], p["morris_quantile"], wanted)
-                 for _, name, params in entries]
-        # each powder's sample from its own stream, keyed by its label (the coordinate)
+                 for _, name, params, _ in entries]
+        # each powder's sample from its own stream, keyed by its powder and swept values
         results = map_points(_describe, tasks, executor=executor, seed=scene.seed,
                              progress=progress, description="size distributions",
-                             keys=[(("distribution", label),) for label in labels],
+                             keys=[key for *_, key in entries],
                              seeding=scene.seeding)
 
         data_vars: dict[str, Any] = {}

@@ -100,5 +100,20 @@ def can_stream(study_cls) -> bool:
 
 def _attrs(scene: Scene, study_cls) -> dict[str, Any]:
     return provenance_attrs(study=scene.study, title=scene.title or study_cls.title or
-                            study_cls.summary, scene=scene.source, seed=scene.seed,
-                            plugins=used_plugins(scene))
+                            study_cls.summary, scene=recorded_scene(scene), seed=scene.seed,
+                            seeding=scene.seeding, plugins=used_plugins(scene))
+
+
+def recorded_scene(scene: Scene) -> dict[str, Any]:
+    """The scene a Dataset records (``solderpaste_scene``): its source, with the ``seed`` and
+    ``seeding`` it ran with written in where the source would imply others (a Scene changed in
+    code, ``dataclasses.replace(scene, seed=9)``), so that the record alone reproduces the run.
+    A scene read from a file or a mapping records its source unchanged."""
+    from solderpaste.core.random import DEFAULT_SEEDING
+
+    source = dict(scene.source)
+    if source.get("seed", 0) != scene.seed:
+        source["seed"] = scene.seed
+    if source.get("seeding", DEFAULT_SEEDING) != scene.seeding:
+        source["seeding"] = scene.seeding
+    return source
