@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import collections
 import contextlib
+import dataclasses
 import math
 import signal
 import warnings
@@ -104,6 +105,9 @@ def parameter_values(spec, kind: str = ""):
     if spec.kind in ("str", "strs"):
         return st.sampled_from(spec.choices) if spec.choices else st.just(spec.default)
     default = spec.default
+    if isinstance(default, str):  # a numeric parameter whose default is a word ("auto")
+        numbers = parameter_values(dataclasses.replace(spec, default=spec.high or 1.0), kind)
+        return st.one_of(st.just(default), numbers)
     if isinstance(default, tuple):
         default = default[0] if default else 1.0
     if default is None or default == 0:
