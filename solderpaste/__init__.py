@@ -39,7 +39,7 @@ def registry(kind: str | None = None):
     ----------
     kind : str, optional
         One of ``"distribution"``, ``"relaxation"``, ``"viscosity"``, ``"motion"``,
-        ``"study"``; all kinds when omitted.
+        ``"flow-curve"``, ``"resistance"``, ``"study"``; all kinds when omitted.
     """
     from solderpaste.core.registry import get_registry
 
@@ -48,6 +48,17 @@ def registry(kind: str | None = None):
 
 def load(kind: str, name: str, /, **params: Any):
     """An instance of the model ``name`` of family ``kind``, its parameters validated.
+
+    Parameters
+    ----------
+    kind : str
+        The family: one of the kinds :func:`registry` lists (``"viscosity"``,
+        ``"distribution"``, ``"relaxation"``, ``"resistance"``, ``"motion"``, ...).
+    name : str
+        The model's registry name (kebab-case, e.g. ``"modified-n"``).
+    **params
+        The model's parameters, each in its declared SI unit or as a string with a unit
+        (``speed="20 mm/s"``); ``solderpaste list`` shows them with their units.
 
     Examples
     --------
@@ -91,7 +102,21 @@ def run(scene, *, executor=None, progress: bool = False, archive=None, group=Non
 
 def fit(model, phi, eta_r, *, free, phi_m=None):
     """Least-squares fit of a viscosity model to measured data; see
-    :func:`solderpaste.viscosity.fit.fit`."""
+    :func:`solderpaste.viscosity.fit.fit`, which takes more options.
+
+    Parameters
+    ----------
+    model : ViscosityModel or str
+        The model, or its registry name (then with its default parameters).
+    phi : array_like [1]
+        Measured solid volume fractions.
+    eta_r : array_like [1]
+        Measured relative viscosities at ``phi``, all > 0.
+    free : sequence of str
+        Names of the parameters to fit (float parameters of ``model`` and/or ``"phi_m"``).
+    phi_m : float [1], optional
+        The maximum solid fraction: fixed when ``"phi_m"`` is not free, else the start.
+    """
     from solderpaste.viscosity.fit import fit as _fit
 
     return _fit(model, phi, eta_r, free=free, phi_m=phi_m)

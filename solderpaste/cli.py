@@ -168,6 +168,20 @@ def _interrupted(exc: KeyboardInterrupt) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The ``solderpaste`` command; return its exit status.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after the program's name (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0 on success, 2 for an error of the library's own (printed on one line), else one of
+        this module's ``EXIT_*`` statuses (failed points, a rerun that differs, a failed
+        report, an interrupt, a termination, a closed pipe).
+    """
     args = _parser().parse_args(argv)
     try:
         with _sigterm_raises(), warnings.catch_warnings():  # both put back on the way out

@@ -179,11 +179,11 @@ def packing_views(centre, radius, box, *, shade: str = "0.75"):
 
     Parameters
     ----------
-    centre : array_like, shape (N, 3)
-        Particle centres, in the units of ``radius`` (mean radii on the pages).
-    radius : array_like, shape (N,)
+    centre : array_like, shape (N, 3) [any length unit]
+        Particle centres, in the unit of ``radius`` (mean radii on the pages).
+    radius : array_like, shape (N,) [as centre]
         Particle radii.
-    box : array_like, shape (3,)
+    box : array_like, shape (3,) [as centre]
         Box lengths ``L, W, H``.
     shade : str
         Grey level of the cut circles.
@@ -191,7 +191,8 @@ def packing_views(centre, radius, box, *, shade: str = "0.75"):
     Returns
     -------
     fig, ax3, ax2, cut_radius
-        The figure, its 3-D and 2-D axes (for their titles) and the radii of the cut circles.
+        The figure, its 3-D and 2-D axes (for their titles) and the radii of the cut circles
+        (in the unit of ``radius``).
     """
     import matplotlib.pyplot as plt
     import numpy as np

@@ -174,16 +174,46 @@ class MotionLaw(Model):
 
     # -- public API (template methods) -------------------------------------------------------
     def displacement(self, t):
-        """Displacement ``S`` [m] of the tip at times ``t`` [s] (float, array or DataArray)."""
+        """Displacement ``S`` [m] of the tip at times ``t`` [s] (float, array or DataArray).
+
+        Parameters
+        ----------
+        t : float, array_like or xarray.DataArray [s]
+            Times, each finite.
+
+        Returns
+        -------
+        float, numpy.ndarray or xarray.DataArray [m]
+        """
         return self._apply(self._displacement, t, "displacement", "m",
                            "squeegee tip displacement")
 
     def velocity(self, t):
-        """Velocity ``dS/dt`` [m/s] of the tip at times ``t`` [s]."""
+        """Velocity ``dS/dt`` [m/s] of the tip at times ``t`` [s].
+
+        Parameters
+        ----------
+        t : float, array_like or xarray.DataArray [s]
+            Times, each finite.
+
+        Returns
+        -------
+        float, numpy.ndarray or xarray.DataArray [m/s]
+        """
         return self._apply(self._velocity, t, "velocity", "m/s", "squeegee tip velocity")
 
     def acceleration(self, t):
-        """Acceleration ``d2S/dt2`` [m/s2] of the tip at times ``t`` [s]."""
+        """Acceleration ``d2S/dt2`` [m/s2] of the tip at times ``t`` [s].
+
+        Parameters
+        ----------
+        t : float, array_like or xarray.DataArray [s]
+            Times, each finite.
+
+        Returns
+        -------
+        float, numpy.ndarray or xarray.DataArray [m/s2]
+        """
         return self._apply(self._acceleration, t, "acceleration", "m/s2",
                            "squeegee tip acceleration")
 

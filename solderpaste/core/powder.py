@@ -63,6 +63,9 @@ _ROUNDING = 1e-12
 class PowderType:
     """The J-STD-005 classification of a powder.
 
+    ``str()`` names the type and band, the fractions below and above it, the coarser types
+    the powder qualifies for too and, above ``OVERSIZE_NOTE`` (2 %), the oversize fraction.
+
     Attributes
     ----------
     type : int or None
@@ -85,9 +88,6 @@ class PowderType:
         have several percent above 38 µm -- ``fraction_above`` says how much.
     notes : tuple of str
         Remarks on the input, e.g. that the sizes look like micrometres given as metres.
-
-    ``str()`` names the type and band, the fractions below and above it, the coarser types
-    the powder qualifies for too and, above ``OVERSIZE_NOTE`` (2 %), the oversize fraction.
     """
 
     type: int | None

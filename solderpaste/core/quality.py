@@ -74,9 +74,12 @@ class QualityCase:
         return self.error <= self.tolerance
 
     def expected_text(self) -> str:
+        """The expected value (17 significant digits), or the error expected instead."""
         return self.expected_error or f"{self.expected:.17g}"
 
     def obtained_text(self) -> str:
+        """The obtained value (17 significant digits), or the error obtained where an error
+        was expected (``"(no error)"`` if none was raised)."""
         if self.expected_error:
             return self.obtained_error or "(no error)"
         return f"{self.obtained:.17g}"

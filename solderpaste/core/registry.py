@@ -377,6 +377,7 @@ class Registry:
         return sorted(found, key=lambda e: (e.kind, e.name))
 
     def names(self, kind: str) -> list[str]:
+        """The names of the installed entries of ``kind``, in :meth:`entries`' order."""
         return [e.name for e in self.entries(kind)]
 
     def get(self, kind: str, name: str) -> PluginEntry:
@@ -389,6 +390,8 @@ class Registry:
             raise PluginError(f"unknown {kind} {name!r}; {one_of(name, self.names(kind))}") from None
 
     def load_class(self, kind: str, name: str) -> type:
+        """Import and return the class of ``kind``/``name``, checked against its interface
+        (:class:`PluginError` for an unknown name, as :meth:`get`)."""
         return _import_target(self.get(kind, name), self)
 
     def load(self, kind: str, name: str, /, **params: Any) -> Any:

@@ -447,6 +447,7 @@ class HistoryRecorder:
             max_sweeps=self.max_sweeps)
 
     def close(self) -> None:
+        """Close the progress bar, if one is open; closing twice is harmless."""
         if self._bar is not None:
             self._bar.close()
             self._bar = None

@@ -175,9 +175,18 @@ def scaled_gap(radius_1, radius_2, gap):
 class PairResistance(Model):
     """Resistance functions ``X11A`` (squeeze) and ``Y11A`` (shear) of a pair of spheres.
 
+    Parameters
+    ----------
+    min_gap : float [1]
+        Smallest scaled gap ``xi = 2 delta/(a1 + a2)`` evaluated (default 1e-6); below it the
+        surfaces touch for any real particle.
+    below_min_gap : {"raise", "clamp"}
+        Gaps below ``min_gap``: ``"raise"`` (the default) refuses them, ``"clamp"`` evaluates
+        them at ``min_gap`` (a roughness regularisation).
+
     Attributes
     ----------
-    min_size_ratio, max_size_ratio : float
+    min_size_ratio, max_size_ratio : float [1]
         The declared range of ``lam = a2/a1``: ``min_size_ratio < lam <= max_size_ratio``.
         ``inf`` in the range means a plane wall is allowed.
     wall_only : bool

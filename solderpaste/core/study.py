@@ -88,6 +88,7 @@ class Study(ABC):
 
     @classmethod
     def output(cls, name: str) -> Output:
+        """The declared :class:`Output` called ``name`` (a ``KeyError`` if none is)."""
         return {o.name: o for o in cls.outputs}[name]
 
     @classmethod

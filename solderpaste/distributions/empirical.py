@@ -140,8 +140,19 @@ class EmpiricalDistribution(SizeDistribution):
             The class boundaries, increasing, one more than ``amounts``: for a sieve stack the
             openings from the finest (with the pan's lower size first, e.g. the smallest
             particle seen) to the coarsest that retained nothing.
-        amounts : list of float
-            The amount in each class ``[edges[i], edges[i+1]]`` (any unit: grams, %), >= 0.
+        amounts : list of float [any unit]
+            The amount in each class ``[edges[i], edges[i+1]]`` (any unit: grams, %), >= 0;
+            only their ratios to the total are used.
+        size : {"diameter", "radius"}
+            What ``edges`` measure (sieve openings are diameters, the default).
+        weighting : {"volume", "number"}
+            What ``amounts`` count: volume (= mass, the default) or number.
+        interpolation : {"pchip", "linear"}
+            How the cumulative curve is interpolated between the edges, as for the class.
+
+        Returns
+        -------
+        EmpiricalDistribution
         """
         import numpy as np
 

@@ -758,10 +758,14 @@ class JeffreyOnishi(PairResistance):
         (:func:`auto_terms`): 240 (the same values as ``terms = 240``) for ``0.018 <= lam <=
         14`` at the default ``rtol``, more towards ``lam = 20`` and below 0.018; it warns
         only below ``lam = 0.0075``. An integer is used at every size ratio.
-    rtol : float
-        Relative tolerance [1] of the convergence check (default 1e-4).
+    rtol : float [1]
+        Relative tolerance of the convergence check (default 1e-4).
     unconverged : {"warn", "raise", "ignore"}
         What a point whose convergence estimate exceeds ``rtol`` gives.
+    min_gap : float [1]
+        Smallest scaled gap evaluated, as for :class:`~solderpaste.core.resistance.PairResistance`.
+    below_min_gap : {"raise", "clamp"}
+        Gaps below ``min_gap``, as for :class:`~solderpaste.core.resistance.PairResistance`.
 
     Examples
     --------

@@ -97,9 +97,10 @@ def normal_resistance_exact(gap_ratio, *, rtol: float = 1e-13):
     term, times ``sinh alpha`` and with its ``- 1`` done by hand, is written in
     ``q = exp(-alpha)`` and ``expm1`` instead of the hyperbolic functions, every factor at
     most 1: nothing overflows at large ``n`` or large gaps, and the far field is Lorentz's
-    ``1 + 9/(8 (1 + epsilon))`` to full precision. The early terms cancel to ``O(alpha^2)``, so in float64
-    the sum loses accuracy as the gap closes (1e-10 relative at ``epsilon = 3e-5``, tested
-    against mpmath); below ``2e-4`` the series' near-contact expansion
+    ``1 + 9/(8 (1 + epsilon))`` to full precision. The early terms cancel to ``O(alpha^2)``,
+    so in float64 the sum loses accuracy as the gap closes (1e-10 relative at
+    ``epsilon = 3e-5``, tested against mpmath); below ``2e-4`` the series' near-contact
+    expansion
     ``1/epsilon + (1/5) ln(1/epsilon) + 0.9712799 + epsilon ln(1/epsilon)/21 + 0.167017
     epsilon`` (:data:`BRENNER_CONTACT_CONSTANT`), whose relative error is 6e-13 at ``2e-4``
     and falls as ``epsilon^3 ln^2(1/epsilon)`` (1e-16 at ``1e-5``), is used instead.
@@ -108,6 +109,8 @@ def normal_resistance_exact(gap_ratio, *, rtol: float = 1e-13):
     ----------
     gap_ratio : float or array_like [1]
         ``epsilon = delta/a > 0``.
+    rtol : float [1]
+        The series stops where its terms fall below ``rtol`` of the total (default 1e-13).
 
     Returns
     -------

@@ -2076,6 +2076,10 @@ def _sweep_server() -> _SweepServer:
 class CellGrid:
     """A multi-level cell list over a packing, with the relaxation kernels that use it.
 
+    The grid keeps its own copies of the centres and radii, in its own (spatial) order;
+    :meth:`centres` and :meth:`radii` return them by particle index, :meth:`set_centres`
+    replaces them (and the box) and rebuilds.
+
     Parameters
     ----------
     centres : array, shape (N, 3) [m]
@@ -2084,13 +2088,9 @@ class CellGrid:
     periodic : bool
     max_levels : int
         The most radius levels (factor two in radius each).
-    skin : float
+    skin : float [1]
         Verlet-list skin in radii: a list holds the neighbours closer than
         ``(r_i + r_j)(1 + skin / 2)``; 0 turns the lists off.
-
-    The grid keeps its own copies of the centres and radii, in its own (spatial) order;
-    :meth:`centres` and :meth:`radii` return them by particle index, :meth:`set_centres`
-    replaces them (and the box) and rebuilds.
 
     Examples
     --------

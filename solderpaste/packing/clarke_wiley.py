@@ -153,6 +153,10 @@ class ClarkeWileyAlgorithm(RelaxationAlgorithm):
         The most sweeps of one moving stage.
     shrink_gain : float [1]
         ``g``: the radii shrink by ``1 - g e`` with ``e`` the mean pair overlap.
+    acceptance : {"max-overlap", "decrease"}
+        ``"max-overlap"`` (the default, the thesis' reading): a move is kept if none of the
+        particle's new overlaps exceeds the largest before the sweep; ``"decrease"``: its
+        summed overlap must also decrease.
     skin : float [1]
         Pair-list skin (radii).
     """

@@ -210,7 +210,7 @@ def parallelepiped_volume(alpha, beta, gamma):
 
     Returns
     -------
-    ndarray [-]
+    ndarray [1]
         :math:`\\sqrt{4 \\sin s \\sin(s - \\alpha) \\sin(s - \\beta) \\sin(s - \\gamma)}`,
         :math:`s = (\\alpha + \\beta + \\gamma)/2`: the Gram determinant
         :math:`1 - \\cos^2\\alpha - \\cos^2\\beta - \\cos^2\\gamma + 2\\cos\\alpha\\cos\\beta
@@ -279,12 +279,12 @@ class CubatureResult:
 
     Attributes
     ----------
-    density : float
-        The packing density [-].
-    integral : float
-        The integral it comes from (see :func:`cubature`) [-].
-    error_estimate : float
-        The rule's own estimate of the density's relative error [-]; NaN for a rule without
+    density : float [1]
+        The packing density.
+    integral : float [1]
+        The integral it comes from (see :func:`cubature`).
+    error_estimate : float [1]
+        The rule's own estimate of the density's relative error; NaN for a rule without
         one (Gauss-Legendre).
     evaluations : int
         Integrand evaluations.

@@ -193,13 +193,13 @@ class RelocationAlgorithm(RelaxationAlgorithm):
         After the first passed check: ``settle_rounds`` rounds of disturbance, ``settle_blocks``
         blocks of moving and a check, with the disturbance index from ``settle_first_index``
         (Appendix 1: 6, 12 and 15).
-    expansion_high_overlap, expansion_high_exponent, expansion_high_divisor : float
+    expansion_high_overlap, expansion_high_exponent, expansion_high_divisor : float [1]
         ``s = 1 - e^1.2 / 7`` above ``e = 0.10`` (Appendix 1 ``check``).
-    expansion_mid_overlap, expansion_mid_divisor : float
+    expansion_mid_overlap, expansion_mid_divisor : float [1]
         ``s = 1 - e / 5`` above ``e = 0.025``.
-    expansion_low_exponent, expansion_low_divisor : float
+    expansion_low_exponent, expansion_low_divisor : float [1]
         ``s = 1 - e^0.93 / 5`` below.
-    max_expansion : float
+    max_expansion : float [1]
         A guard beyond Appendix 1: the box grows by at most this factor per check (the printed
         formula gives ``s <= 0`` above ``e = 5``, which only very wide powders reach).
     expansion : {"auto", "recentre", "scale"}
@@ -219,14 +219,14 @@ class RelocationAlgorithm(RelaxationAlgorithm):
         'grow' skips this many first blocks of each moving (Appendix 1: ``k > 1``).
     grow_max_contacts : int
         Particles with at most this many overlapping neighbours grow (Appendix 1: 1).
-    grow_search : float
+    grow_search : float [1]
         Gaps are sought among neighbours closer than ``grow_search r_i + r_j`` (Appendix 1:
         1.5).
-    grow_gap_caps : list of 4 floats
+    grow_gap_caps : list of 4 floats [1]
         The initial four smallest gaps, in radii (Appendix 1: 0.1, 0.2, 0.3, 0.4).
-    grow_divisor : float
+    grow_divisor : float [1]
         The radius grows by the sum of the four gaps over this (Appendix 1: 4.2).
-    grow_wall_margin : float
+    grow_wall_margin : float [1]
         A particle within this many radii of a wall does not grow (see the module notes).
     grow_gaps : {"clip", "appendix"}
         How an overlapping neighbour's gap counts (see the module notes: the hazard guard).

@@ -17,6 +17,21 @@ figure { display: inline-block; margin: 0.5em; } figure img { max-width: 36em; }
 
 
 def write_html(path: Path, cases, figures, archive_name: str, *, fast: bool) -> Path:
+    """Write the report's HTML page to ``path`` and return ``path``.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The page to write (UTF-8).
+    cases : sequence of QualityCase
+        The extreme and stiff cases, one table row each.
+    figures : sequence of (str, str, str)
+        ``(family, title, file name)`` of each work-precision figure, relative to the page.
+    archive_name : str
+        The archive's file name, linked from the page.
+    fast : bool
+        Whether the report ran with fast settings (said on the page).
+    """
     from solderpaste import __version__
 
     passed = sum(c.passed for c in cases)

@@ -241,7 +241,10 @@ class PasteRoll:
 
     Attributes
     ----------
+    law : MotionLaw
+        The motion of the tip.
     t0, t1 : float [s]
+        The interval analysed (as the breakpoints of ``law.pieces(t0, t1)`` give it).
     separation_times : numpy.ndarray [s]
         Instants at which the tip leaves the paste (crests that are new maxima; ``t0`` when
         the tip starts by moving backward).

@@ -50,6 +50,9 @@ def run_scene(source: Any, *, executor=None, progress: bool = False,
         streams sweeps of at least
         :data:`~solderpaste.io.stream.STREAM_AUTO_POINTS` points. A study that cannot stream
         is always held in memory.
+    lock_timeout : float [s]
+        With ``archive``: how long to wait for another process writing the same archive
+        (default 600 s; see :func:`solderpaste.io.save`).
 
     Returns
     -------

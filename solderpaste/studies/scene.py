@@ -77,6 +77,8 @@ class ModelChoice:
         return {k: v for k, v in self.params.items() if isinstance(v, Sweep)}
 
     def label(self) -> str:
+        """The choice's label: its ``label`` option, else the model's name with its fixed
+        (unswept) parameters, ``"name(k=v, ...)"``."""
         if self.options.get("label"):
             return str(self.options["label"])
         fixed = {k: v for k, v in self.params.items() if not isinstance(v, Sweep)}
@@ -119,6 +121,7 @@ class Scene:
     seeding: str = DEFAULT_SEEDING
 
     def parameter(self, name: str) -> Any:
+        """The study parameter ``name`` as given: a value or a :class:`Sweep`."""
         return self.parameters[name]
 
     def values(self, name: str) -> tuple[Any, ...]:
@@ -127,9 +130,11 @@ class Scene:
         return v.values if isinstance(v, Sweep) else (v,)
 
     def is_sweep(self, name: str) -> bool:
+        """Whether the study parameter ``name`` is swept (a :class:`Sweep`)."""
         return isinstance(self.parameters.get(name), Sweep)
 
     def wants(self, variable: str) -> bool:
+        """Whether the scene's outputs include the Dataset variable ``variable``."""
         return variable in self.outputs
 
 

@@ -36,6 +36,7 @@ class PointFailure:
         self.message = str(exception)
 
     def describe(self) -> str:
+        """``"ErrorType: message"`` of the exception the point raised."""
         return f"{self.error}: {self.message}"
 
     def __repr__(self) -> str:

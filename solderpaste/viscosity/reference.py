@@ -20,18 +20,36 @@ __all__ = ["CASES", "M", "relative_errors", "sengun_formula", "modified_n_formul
 
 
 def M(x) -> mpmath.mpf:
+    """``x`` as an mpmath number, through ``float`` (exact: the very float a model sees)."""
     return mpmath.mpf(float(x))
 
 
 # -- the thesis' formulas, verbatim -------------------------------------------------------------
 
 def sengun_formula(phi, pm, c1=1.0):
+    """Sengun and Probstein's ``eta_r`` [1] (6.12) as printed, in mpmath.
+
+    Parameters
+    ----------
+    phi : mpmath.mpf [1]
+        Solid volume fraction, ``0 < phi < pm``.
+    pm : mpmath.mpf [1]
+        Maximum solid volume fraction ``phi_m``.
+    c1 : float [1]
+        The coefficient in front of the formula (1 as printed).
+
+    Returns
+    -------
+    mpmath.mpf [1]
+    """
     beta = mpmath.cbrt(phi / pm) / (1 - mpmath.cbrt(phi / pm))
     return 1 + M(c1) * 3 * mpmath.pi / 8 * beta / (beta + 1) * (
         (3 + M(4.5) * beta + beta**2) / (beta + 1) - 3 * (1 + 1 / beta) * mpmath.log(beta + 1))
 
 
 def modified_n_formula(n):
+    """The modified-n ``eta_r(phi, pm)`` [1] (6.14) as printed, as a function of the
+    exponent ``n`` [1] (an mpmath function of ``phi`` [1] and ``pm`` [1])."""
     n = M(n)
     return lambda phi, pm: mpmath.exp(5 * pm / (2 * (n - 1)) * ((1 - phi / pm) ** (1 - n) - 1))
 
@@ -66,7 +84,26 @@ CASES = {
 
 
 def relative_errors(model, formula, phi_ms=(0.524, 0.6, 0.637), ratios=None, dps=50):
-    """(relative errors of ln eta_r, relative errors of eta_r, exact |ln eta_r|) per point."""
+    """(relative errors of ln eta_r, relative errors of eta_r, exact |ln eta_r|) per point.
+
+    Parameters
+    ----------
+    model : ViscosityModel
+        The model whose kernel is measured.
+    formula : callable
+        ``formula(phi, pm)`` in mpmath, the exact ``eta_r`` [1] (see :data:`CASES`).
+    phi_ms : sequence of float [1]
+        The maximum solid fractions ``phi_m`` evaluated at.
+    ratios : array_like [1], optional
+        The ratios ``phi/phi_m`` evaluated at, below 1 (default: 24 from 1e-12 up, log-spaced).
+    dps : int
+        mpmath's working precision in decimal digits.
+
+    Returns
+    -------
+    tuple of three numpy.ndarray [1]
+        One value per point, ``phi_m`` by ``phi_m``.
+    """
     ratios = np.logspace(-12, 0, 25)[:-1] if ratios is None else ratios
     with mpmath.workdps(dps):
         return _errors_at_precision(model, formula, phi_ms, ratios)
