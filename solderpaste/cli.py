@@ -473,7 +473,10 @@ def _rerun(args) -> int:
     if args.output:
         from solderpaste.io import save
 
-        save(fresh, args.output)
+        # under the group's own name where the output archive has it free, else numbered
+        taken = ({s.group for s in list_studies(args.output)}
+                 if os.path.isfile(args.output) else set())
+        save(fresh, args.output, group=None if args.group in taken else args.group)
     a, b = strip_timings(stored), strip_timings(fresh)
     for ds in (a, b):
         ds.attrs.pop("solderpaste_version", None)

@@ -126,3 +126,15 @@ def test_size_distribution_streams_take_the_swept_values_exactly():
     assert float(one["sample_mean"][0]) == float(both["sample_mean"][1])
     assert float(other["sample_mean"][0]) == float(both["sample_mean"][0])
     assert float(one["sample_mean"][0]) != float(other["sample_mean"][0])
+
+
+def test_rerun_output_keeps_the_group_name_where_it_is_free(tmp_path, capsys):
+    out = tmp_path / "a.nc"
+    io.save(solderpaste.run(sweep_scene()), out, group="mine")
+    again = tmp_path / "again.nc"
+    assert main(["rerun", str(out), "mine", "-q", "-o", str(again)]) == 0
+    assert [s.group for s in io.list_studies(again)] == ["mine"]
+    # into the archive it came from, the name is taken: the new group is numbered
+    assert main(["rerun", str(out), "mine", "-q", "-o", str(out)]) == 0
+    groups = [s.group for s in io.list_studies(out)]
+    assert groups[0] == "mine" and len(groups) == 2 and groups[1] != "mine"
