@@ -268,6 +268,28 @@ def test_the_scheduler_timeout_bounds_the_wait_for_an_unreachable_scheduler():
     assert time.perf_counter() - start < 15.0
 
 
+def test_a_client_that_failed_to_connect_is_not_left_for_the_garbage_collector():
+    # Left in the error's traceback, the half-made Client was freed later by the garbage
+    # collector in whatever thread it ran: once in the thread a LocalCluster was starting,
+    # whose lock the Client's close then waited on, and the test run hung (CI).
+    distributed = pytest.importorskip("distributed")
+    import gc
+
+    from solderpaste.studies.sweep import open_executor
+
+    gc.collect()
+    gc.disable()  # only the fix may collect it: nothing in between
+    try:
+        with pytest.raises(ParameterError, match="no scheduler could be reached") as caught:
+            with open_executor(scheduler="tcp://127.0.0.1:1", scheduler_timeout=0.5):
+                pass
+        left = [o for o in gc.get_objects() if isinstance(o, distributed.Client)]
+    finally:
+        gc.enable()
+    assert left == []
+    assert "OSError" in str(caught.value) or "TimeoutError" in str(caught.value)
+
+
 @pytest.mark.parametrize("timeout", [0, -1.0, float("nan"), float("inf"), True, "5"])
 def test_a_scheduler_timeout_that_is_not_a_positive_number_is_refused(timeout):
     from solderpaste.studies.sweep import open_executor
@@ -286,11 +308,16 @@ def test_a_scheduler_timeout_without_a_scheduler_is_refused(capsys):
 
 def test_a_scheduler_runs_the_work_and_leaves_dasks_configuration_as_it_was():
     distributed = pytest.importorskip("distributed")
+    import gc
+
     import dask
 
     from solderpaste.studies.sweep import open_executor
 
     before = dask.config.get("scheduler", None)
+    # Any Client another test left behind is freed now, not in a thread the cluster starts
+    # (where its close waits on the loop runners' lock: distributed hangs so).
+    gc.collect()
     with distributed.LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cl:
         with open_executor(scheduler=cl.scheduler_address) as executor:
             assert executor.submit(sum, [1, 2]).result() == 3

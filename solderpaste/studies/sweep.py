@@ -249,6 +249,27 @@ def _point_seeds(func, points, seed: int, keys, seeding: str, description: str):
     return lambda a, b: [key_seed(seed, key) for key in keys[a:b]]
 
 
+def _release_half_made_client(exc: BaseException) -> None:
+    """Let a Client that failed to connect go now, in this thread.
+
+    The half-made Client lives on in the frames of ``exc``'s traceback (and of the errors it
+    chains). Left there, the garbage collector frees it later in whatever thread it happens
+    to run, and its ``__del__`` then closes it, which takes the lock distributed's loop
+    runners share: where that thread is one a new cluster or client is starting under that
+    lock, the process hangs (seen in the tests: a LocalCluster started after a failed
+    ``--scheduler`` never returned). The tracebacks are dropped (the message keeps what
+    went wrong) and the Client is collected here, where no such lock is held.
+    """
+    import gc
+
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        seen.add(id(exc))
+        exc.__traceback__ = None
+        exc = exc.__cause__ or exc.__context__
+    gc.collect()
+
+
 def _child_seeds(seed: int, a: int, b: int) -> list[Any]:
     """Children ``a`` to ``b - 1`` of ``SeedSequence(seed)``: the same as
     ``point_seeds(seed, n)[a:b]`` (``SeedSequence.spawn`` gives child ``i`` the spawn key
@@ -354,6 +375,7 @@ def open_executor(*, workers: int | None = None, scheduler: str | None = None,
             options = {} if scheduler_timeout is None else {"timeout": scheduler_timeout}
             client = Client(scheduler, set_as_default=False, **options)
         except (OSError, ValueError, TimeoutError) as exc:
+            _release_half_made_client(exc)
             raise ParameterError(
                 f"--scheduler {scheduler!r}: no scheduler could be reached there "
                 f"({type(exc).__name__}: {exc}); "
