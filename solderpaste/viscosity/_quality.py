@@ -4,9 +4,11 @@ report`` and the tests)."""
 from __future__ import annotations
 
 import math
+import warnings
 
 from solderpaste.core.errors import ParameterError, SolderpasteError
 from solderpaste.core.quality import QualityCase
+from solderpaste.core.viscosity import ViscosityOverflowWarning
 
 __all__ = ["extreme_cases", "work_precision_scenes"]
 
@@ -76,11 +78,13 @@ def extreme_cases() -> list[QualityCase]:
     for ratio in (1 - 1e-3, 1 - 1e-12):
         log_eta = float(mooney.log_relative_viscosity(PHI_M * ratio, PHI_M))
         expected = math.inf if log_eta > math.log(np.finfo(float).max) else math.exp(log_eta)
+        with warnings.catch_warnings():  # the overflow is what this case checks, not news
+            warnings.simplefilter("ignore", ViscosityOverflowWarning)
+            obtained = float(mooney.relative_viscosity(PHI_M * ratio, PHI_M))
         cases.append(QualityCase(
             FAMILY, f"mooney eta_r overflows only where float64 does (phi/phi_m = {ratio!r})",
             f"phi = {PHI_M * ratio!r}, phi_m = 0.6", "exp of the accurate ln eta_r",
-            expected=expected, obtained=float(mooney.relative_viscosity(PHI_M * ratio, PHI_M)),
-            tolerance=1e-12))
+            expected=expected, obtained=obtained, tolerance=1e-12))
     for phi, what in ((0.6, "phi = phi_m"), (0.7, "phi > phi_m"), (-1e-300, "phi < 0"),
                       (math.nan, "phi = NaN")):
         try:

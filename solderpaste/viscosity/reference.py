@@ -10,10 +10,12 @@ mpmath is imported here only, on first use (it comes with the ``test`` extra).
 from __future__ import annotations
 
 import math
+import warnings
 
 import mpmath
 import numpy as np
 
+from solderpaste.core.viscosity import ViscosityOverflowWarning
 from solderpaste.viscosity import closed_form as cf
 
 __all__ = ["CASES", "M", "relative_errors", "sengun_formula", "modified_n_formula"]
@@ -114,7 +116,9 @@ def _errors_at_precision(model, formula, phi_ms, ratios):
     for pm in phi_ms:
         phi = pm * ratios  # floats below pm; the same floats go to both sides
         got_log = model.log_relative_viscosity(phi, pm if model.uses_max_packing else None)
-        got_eta = model.relative_viscosity(phi, pm if model.uses_max_packing else None)
+        with warnings.catch_warnings():  # inf beyond the floats is compared as such below
+            warnings.simplefilter("ignore", ViscosityOverflowWarning)
+            got_eta = model.relative_viscosity(phi, pm if model.uses_max_packing else None)
         for p, lg, et in zip(phi, got_log, got_eta):
             exact = formula(M(p), M(pm))
             exact_log = mpmath.log(exact)
