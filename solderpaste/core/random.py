@@ -23,7 +23,7 @@ from collections.abc import Sequence
 from typing import Any
 
 __all__ = ["DEFAULT_SEEDING", "KEY_VERSION", "SEEDINGS", "canonical_key", "generator",
-           "key_seed", "key_words", "point_seeds"]
+           "key_seed", "key_words", "point_seeds", "words_of_text"]
 
 #: The ways a scene's seed becomes per-point streams (the scene's ``seeding``).
 SEEDINGS = ("keyed", "positional")
@@ -141,7 +141,12 @@ def key_words(key: Sequence[tuple[str, Any]]) -> tuple[int, ...]:
         words, each in ``[0, 2**32)``. The same on every platform and Python version (no
         :func:`hash`, whose strings are salted per process).
     """
-    digest = hashlib.sha256(canonical_key(key).encode("utf-8")).digest()
+    return words_of_text(canonical_key(key))
+
+
+def words_of_text(text: str) -> tuple[int, ...]:
+    """:func:`key_words` of a key already made canonical (:func:`canonical_key`'s ``text``)."""
+    digest = hashlib.sha256(text.encode("utf-8")).digest()
     return tuple(int.from_bytes(digest[4 * i:4 * i + 4], "little") for i in range(KEY_WORDS))
 
 

@@ -19,7 +19,7 @@ from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from typing import Any
 
 from solderpaste.core.errors import ParameterError, SolderpasteError
-from solderpaste.core.random import DEFAULT_SEEDING, SEEDINGS, canonical_key, key_seed
+from solderpaste.core.random import DEFAULT_SEEDING, SEEDINGS, canonical_key, words_of_text
 
 __all__ = ["PointFailure", "SerialExecutor", "iter_points", "map_points", "open_executor"]
 
@@ -225,6 +225,8 @@ def _point_seeds(func, points, seed: int, keys, seeding: str, description: str):
     """``seeds(a, b)``: the seed sequences of points ``a`` to ``b - 1``, made when asked (a
     stream of 10^5 points does not hold 10^5 of them); ``keys`` checked first: one per point,
     each distinct (two points with one key would share their stream)."""
+    import numpy as np
+
     # the errors name the sweep and the study's point function (so its module, the study)
     where = (f"sweep {description!r} of "
              f"{getattr(func, '__module__', '?')}.{getattr(func, '__qualname__', func)!s}")
@@ -238,15 +240,20 @@ def _point_seeds(func, points, seed: int, keys, seeding: str, description: str):
         raise ParameterError(f"{where}: {len(keys)} keys for {len(points)} points; a "
                              "sweep gives each point its own key (a bug in the study, please "
                              "report it).")
+    # each key's text is made and hashed once: checked for repeats here, its words kept for
+    # the seeds (what key_seed makes of it)
     first: dict[str, int] = {}
+    words = []
     for i, key in enumerate(keys):
-        j = first.setdefault(canonical_key(key), i)
+        text = canonical_key(key)
+        j = first.setdefault(text, i)
         if j != i:
             raise ParameterError(f"{where}: points {j} and {i} have the same key "
-                                 f"{canonical_key(key)!r}, so they would share one random "
+                                 f"{text!r}, so they would share one random "
                                  "stream; each point's key must name its coordinates (a bug "
                                  "in the study, please report it).")
-    return lambda a, b: [key_seed(seed, key) for key in keys[a:b]]
+        words.append(words_of_text(text))
+    return lambda a, b: [np.random.SeedSequence(entropy=seed, spawn_key=w) for w in words[a:b]]
 
 
 def _release_half_made_client(exc: BaseException) -> None:
